@@ -1,0 +1,2 @@
+//! The `imseg` command line.
+fn main() {}
