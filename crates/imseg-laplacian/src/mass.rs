@@ -1,0 +1,121 @@
+//! Lumped (diagonal) mass matrices: mixed Voronoi and barycentric areas.
+//!
+//! References: Meyer, Desbrun, Schröder & Barr 2003, "Discrete Differential-Geometry Operators
+//! for Triangulated 2-Manifolds", Sec. 3.3 and Fig. 4 (mixed Voronoi area); libigl
+//! `massmatrix` with `MASSMATRIX_TYPE_VORONOI`, which this matches.
+
+use imseg_halfedge::VertexId;
+use sprs::CsMat;
+
+use crate::geometry::{FaceGeometry, mesh_geometry, validate_input};
+use crate::{LaplacianConfig, LaplacianError, LaplacianReport};
+
+/// Which area each vertex is given in the lumped mass matrix.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum MassKind {
+    /// Mixed Voronoi area (Meyer et al. 2003), the same as libigl's `MASSMATRIX_TYPE_VORONOI`:
+    /// in a non-obtuse triangle each corner gets its Voronoi area
+    /// `(|e_ij|² cot γ_k + |e_ik|² cot γ_j)/8`; in an obtuse triangle the obtuse corner gets
+    /// `area/2` and the other two `area/4`. A right angle counts as non-obtuse (both rules agree
+    /// there). A triangle in which a cotangent was clamped gets `area/3` per corner, since its
+    /// Voronoi split is meaningless.
+    #[default]
+    Voronoi,
+    /// Barycentric lumping: `area/3` to each corner.
+    Barycentric,
+}
+
+/// The lumped mass matrix `M` as its diagonal, with the default [`LaplacianConfig`].
+///
+/// * Returns `#V` entries `M_ii > 0`, in units of area (length²): `M` scales by `s²` under a
+///   uniform scale `s`, and `Σ_i M_ii` is the total surface area for both kinds (up to
+///   mollification, which only acts on degenerate input).
+///
+/// # Errors
+/// [`LaplacianError::NonFinite`], [`LaplacianError::IndexOutOfRange`] as for
+/// [`crate::cotan_laplacian`], and [`LaplacianError::ZeroMass`] for the first vertex with zero
+/// mass (unreferenced, or only in zero-area triangles): the generalized eigenproblem needs `M`
+/// positive definite.
+pub fn mass_matrix(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    kind: MassKind,
+) -> Result<Vec<f64>, LaplacianError> {
+    mass_matrix_with(positions, triangles, kind, &LaplacianConfig::default()).map(|(m, _)| m)
+}
+
+/// [`mass_matrix`] with explicit options. Use the same `config` as for the stiffness matrix so
+/// both see the same (possibly mollified) triangles.
+///
+/// # Errors
+/// As [`mass_matrix`].
+///
+/// # Panics
+/// If `config` is invalid (`cot_bound <= 0`, `mollify_factor` negative or not finite).
+pub fn mass_matrix_with(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    kind: MassKind,
+    config: &LaplacianConfig,
+) -> Result<(Vec<f64>, LaplacianReport), LaplacianError> {
+    validate_input(positions, triangles)?;
+    let geometry = mesh_geometry(positions, triangles, config);
+    let mut mass = vec![0.0; positions.len()];
+    for (t, g) in triangles.iter().zip(&geometry.faces) {
+        let share = corner_areas(g, kind);
+        for k in 0..3 {
+            mass[t[k] as usize] += share[k];
+        }
+    }
+    if let Some(v) = mass.iter().position(|&m| m <= 0.0) {
+        return Err(LaplacianError::ZeroMass {
+            vertex: VertexId::new(v),
+        });
+    }
+    Ok((mass, geometry.report))
+}
+
+/// [`mass_matrix`] as a `#V` by `#V` diagonal CSR matrix.
+///
+/// # Errors
+/// As [`mass_matrix`].
+pub fn mass_matrix_csr(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    kind: MassKind,
+) -> Result<CsMat<f64>, LaplacianError> {
+    mass_matrix(positions, triangles, kind).map(|m| diagonal_csr(&m))
+}
+
+/// A diagonal matrix `diag(d)` in CSR, `d.len()` by `d.len()`, one stored entry per row.
+#[must_use]
+pub fn diagonal_csr(d: &[f64]) -> CsMat<f64> {
+    let n = d.len();
+    CsMat::new((n, n), (0..=n).collect(), (0..n).collect(), d.to_vec())
+}
+
+/// The area each corner of one triangle receives.
+fn corner_areas(g: &FaceGeometry, kind: MassKind) -> [f64; 3] {
+    let third = g.area / 3.0;
+    match kind {
+        MassKind::Barycentric => [third; 3],
+        MassKind::Voronoi if g.n_clamped > 0 => [third; 3],
+        MassKind::Voronoi => match g.obtuse {
+            Some(o) => {
+                let mut a = [0.25 * g.area; 3];
+                a[o as usize] = 0.5 * g.area;
+                a
+            }
+            None => {
+                let mut a = [0.0; 3];
+                for i in 0..3 {
+                    let j = (i + 1) % 3;
+                    let k = (i + 2) % 3;
+                    // Side (i, j) is opposite k, side (i, k) is opposite j.
+                    a[i] = (g.sq_len[k] * g.cot[k] + g.sq_len[j] * g.cot[j]) / 8.0;
+                }
+                a
+            }
+        },
+    }
+}
