@@ -1,1 +1,217 @@
-//! (being written)
+//! Mesh readers and writers: OBJ, OFF, PLY (ASCII and binary), PSB `.seg` labels, `.gz`.
+//!
+//! - Readers take any [`BufRead`] ([`read_obj`], [`read_off`], [`read_ply`], [`read_seg`], or
+//!   [`read`] with a [`Format`]) or a path ([`read_path`], [`read_seg_path`]), which picks the
+//!   format from the extension (`.obj`, `.off`, `.ply`, each optionally followed by `.gz`,
+//!   case-insensitive) and decompresses gzip transparently.
+//! - Every reader streams (one pass, no whole-file buffer) and never trusts a header count for
+//!   an allocation: capacities are capped by what the remaining bytes could hold, and from a
+//!   path (size known) a count that cannot fit fails as [`ReadError::CountTooLarge`] before
+//!   any reading. Errors say where: file, line, byte offset, face and index ([`ReadError`]).
+//! - Positions keep the file's vertex order, including vertices no face uses; polygons are
+//!   fan-triangulated `(v0, vi, vi+1)` in file order; nothing is welded or dropped (that is
+//!   [`crate::clean`]'s job, which keeps the index maps).
+//! - Writers ([`write_off`], [`write_obj`], [`write_ply`], [`write_seg`]) take any [`Write`] and
+//!   return [`std::io::Error`]; [`write_atomically`] and [`write_path`] create files that either
+//!   appear complete or not at all, and name the path in a [`WriteError`].
+//!
+//! ```
+//! use imseg_halfedge::io::{read, write_off, Format};
+//!
+//! let text = "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+//! let soup = read(text.as_bytes(), Format::Off)?;
+//! assert_eq!(soup.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+//! let mut out = Vec::new();
+//! write_off(&mut out, &soup)?;
+//! assert_eq!(read(&out[..], Format::Off)?, soup);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod atomic;
+mod error;
+mod obj;
+mod off;
+mod ply;
+mod ply_write;
+mod seg;
+mod text;
+
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, Write};
+use std::path::Path;
+
+pub use atomic::write_atomically;
+pub use error::{ReadError, WriteError};
+pub use obj::{read_obj, write_obj};
+pub use off::{read_off, write_off};
+pub use ply::read_ply;
+pub use ply_write::{PlyOptions, write_ply};
+pub use seg::{read_seg, write_seg};
+
+use crate::TriangleSoup;
+
+/// The mesh file formats this module reads and writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Wavefront OBJ (`v` and `f` statements).
+    Obj,
+    /// Geomview OFF.
+    Off,
+    /// Stanford PLY; read as ASCII or binary, written as binary little-endian.
+    Ply,
+}
+
+impl Format {
+    /// The format named by the file extension (`.obj`, `.off`, `.ply`, optionally followed by
+    /// `.gz`; case-insensitive), or `None`.
+    #[must_use]
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let name = path.file_name()?.to_string_lossy().to_ascii_lowercase();
+        let name = name.strip_suffix(".gz").unwrap_or(&name);
+        let ext = name.rsplit_once('.')?.1;
+        match ext {
+            "obj" => Some(Self::Obj),
+            "off" => Some(Self::Off),
+            "ply" => Some(Self::Ply),
+            _ => None,
+        }
+    }
+}
+
+/// Whether the file name ends in `.gz` (case-insensitive).
+fn is_gz(path: &Path) -> bool {
+    path.file_name()
+        .is_some_and(|n| n.to_string_lossy().to_ascii_lowercase().ends_with(".gz"))
+}
+
+/// Reads a mesh in `format` from any buffered reader (see [`read_obj`], [`read_off`],
+/// [`read_ply`]).
+///
+/// # Errors
+/// As the reader for `format`.
+pub fn read<R: BufRead>(reader: R, format: Format) -> Result<TriangleSoup, ReadError> {
+    read_sized(reader, format, None)
+}
+
+fn read_sized<R: BufRead>(
+    reader: R,
+    format: Format,
+    size: Option<u64>,
+) -> Result<TriangleSoup, ReadError> {
+    match format {
+        Format::Obj => read_obj(reader),
+        Format::Off => off::read_off_sized(reader, size),
+        Format::Ply => ply::read_ply_sized(reader, size),
+    }
+}
+
+/// Opens `path` for reading, decompressing it if the name ends in `.gz`; returns the reader
+/// and the data size when known (uncompressed files only).
+fn open(path: &Path) -> Result<(Box<dyn BufRead>, Option<u64>), ReadError> {
+    let file = File::open(path)?;
+    let size = file.metadata()?.len();
+    let mut reader = BufReader::with_capacity(1 << 16, file);
+    if !is_gz(path) {
+        return Ok((Box::new(reader), Some(size)));
+    }
+    // Peek at the magic without consuming it (fill_buf returns at least 2 bytes unless the
+    // file is shorter, as the buffer is far larger).
+    let head = reader.fill_buf()?;
+    if !head.starts_with(&[0x1f, 0x8b]) {
+        return Err(ReadError::NotGzip {
+            first: head.iter().take(2).copied().collect(),
+        });
+    }
+    let decoder = flate2::bufread::MultiGzDecoder::new(reader);
+    Ok((Box::new(BufReader::with_capacity(1 << 16, decoder)), None))
+}
+
+/// Reads the mesh at `path`, choosing the format from the extension (see [`Format::from_path`])
+/// and decompressing `.gz`.
+///
+/// # Errors
+/// [`ReadError::InFile`] naming `path` around: [`ReadError::UnsupportedFormat`] for an unknown
+/// extension, [`ReadError::Io`] if it cannot be opened, [`ReadError::NotGzip`] for a `.gz`
+/// name without gzip data, or any error of the format's reader.
+pub fn read_path(path: &Path) -> Result<TriangleSoup, ReadError> {
+    let inner = || {
+        let format = Format::from_path(path).ok_or_else(|| ReadError::UnsupportedFormat {
+            name: path
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+        })?;
+        let (reader, size) = open(path)?;
+        read_sized(reader, format, size)
+    };
+    inner().map_err(|e| e.in_file(path))
+}
+
+/// Reads a PSB `.seg` label file (optionally `.gz`), see [`read_seg`].
+///
+/// # Errors
+/// As [`read_seg`], wrapped in [`ReadError::InFile`] naming `path`.
+pub fn read_seg_path(path: &Path) -> Result<Vec<u32>, ReadError> {
+    let inner = || {
+        let (reader, _) = open(path)?;
+        read_seg(reader)
+    };
+    inner().map_err(|e| e.in_file(path))
+}
+
+/// Writes `soup` in `format` (PLY as binary little-endian without extra properties).
+///
+/// # Errors
+/// Whatever the writer reports.
+pub fn write<W: Write>(writer: W, soup: &TriangleSoup, format: Format) -> io::Result<()> {
+    match format {
+        Format::Obj => write_obj(writer, soup),
+        Format::Off => write_off(writer, soup),
+        Format::Ply => write_ply(writer, soup, &PlyOptions::default()),
+    }
+}
+
+/// Writes `soup` to `path` atomically (see [`write_atomically`]) in the format of its
+/// extension, gzip-compressed if the name ends in `.gz`.
+///
+/// # Errors
+/// [`WriteError::UnsupportedFormat`] for an unknown extension, [`WriteError::Io`] otherwise.
+pub fn write_path(path: &Path, soup: &TriangleSoup) -> Result<(), WriteError> {
+    let format = Format::from_path(path).ok_or_else(|| WriteError::UnsupportedFormat {
+        name: path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+    })?;
+    write_atomically(path, |w| {
+        if is_gz(path) {
+            let mut gz = flate2::write::GzEncoder::new(w, flate2::Compression::default());
+            write(&mut gz, soup, format)?;
+            gz.finish()?.flush()
+        } else {
+            write(w, soup, format)
+        }
+    })
+}
+
+/// Writes PSB labels to `path` atomically, one per line (see [`write_seg`]).
+///
+/// # Errors
+/// [`WriteError::Io`] naming `path`.
+pub fn write_seg_path(path: &Path, labels: &[u32]) -> Result<(), WriteError> {
+    write_atomically(path, |w| write_seg(w, labels))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn format_from_extension() {
+        let f = |p: &str| Format::from_path(Path::new(p));
+        assert_eq!(f("a/b.OBJ"), Some(Format::Obj));
+        assert_eq!(f("b.off.gz"), Some(Format::Off));
+        assert_eq!(f("b.ply"), Some(Format::Ply));
+        assert_eq!(f("b.stl"), None);
+        assert_eq!(f("off"), None);
+        assert_eq!(f("b.gz"), None);
+    }
+}
