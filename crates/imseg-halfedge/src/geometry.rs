@@ -1,1 +1,201 @@
-//! (being written)
+//! Per-face and per-corner geometry of triangle lists.
+//!
+//! Every function takes `positions: &[[f64; 3]]` (`#V` entries) and `triangles: &[[u32; 3]]`
+//! (`#F` entries, e.g. [`crate::HalfedgeMesh::triangles`]), so callers without a halfedge mesh
+//! can use them. Lengths and areas are in the units of the positions. Indices must be in range
+//! (a caller bug otherwise: the functions panic on out-of-range indices).
+//!
+//! Cotangents are computed as `dot / |cross|` of the two edge vectors leaving the corner, which
+//! is exact up to rounding for every angle and needs no trigonometry (Meyer, Desbrun, Schröder
+//! and Barr, "Discrete differential-geometry operators for triangulated 2-manifolds", 2003).
+
+/// `b - a`.
+#[inline]
+#[must_use]
+pub fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [b[0] - a[0], b[1] - a[1], b[2] - a[2]]
+}
+
+/// Cross product `u × v`.
+#[inline]
+#[must_use]
+pub fn cross(u: &[f64; 3], v: &[f64; 3]) -> [f64; 3] {
+    [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ]
+}
+
+/// Dot product `u · v`.
+#[inline]
+#[must_use]
+pub fn dot(u: &[f64; 3], v: &[f64; 3]) -> f64 {
+    u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+}
+
+/// Euclidean length `|u|`.
+#[inline]
+#[must_use]
+pub fn norm(u: &[f64; 3]) -> f64 {
+    dot(u, u).sqrt()
+}
+
+/// Area of the triangle `(a, b, c)`: `|(b − a) × (c − a)| / 2`.
+#[inline]
+#[must_use]
+pub fn triangle_area(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> f64 {
+    0.5 * norm(&cross(&sub(a, b), &sub(a, c)))
+}
+
+fn corners(positions: &[[f64; 3]], t: &[u32; 3]) -> [[f64; 3]; 3] {
+    t.map(|v| positions[v as usize])
+}
+
+/// Area of one triangle.
+#[must_use]
+pub fn face_area(positions: &[[f64; 3]], triangle: &[u32; 3]) -> f64 {
+    let [a, b, c] = corners(positions, triangle);
+    triangle_area(&a, &b, &c)
+}
+
+/// Area of every triangle, `#F` entries.
+#[must_use]
+pub fn face_areas(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<f64> {
+    triangles.iter().map(|t| face_area(positions, t)).collect()
+}
+
+/// Unit normal of one triangle, pointing to the side from which its corners run
+/// counter-clockwise (right-hand rule). A zero-area triangle gives `[0, 0, 0]`.
+#[must_use]
+pub fn face_normal(positions: &[[f64; 3]], triangle: &[u32; 3]) -> [f64; 3] {
+    let [a, b, c] = corners(positions, triangle);
+    let n = cross(&sub(&a, &b), &sub(&a, &c));
+    let len = norm(&n);
+    if len > 0.0 {
+        n.map(|x| x / len)
+    } else {
+        [0.0; 3]
+    }
+}
+
+/// Unit normal of every triangle (see [`face_normal`]), `#F` entries.
+#[must_use]
+pub fn face_normals(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f64; 3]> {
+    triangles.iter().map(|t| face_normal(positions, t)).collect()
+}
+
+/// Total area of the triangles, summed in face order.
+#[must_use]
+pub fn surface_area(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> f64 {
+    triangles.iter().map(|t| face_area(positions, t)).sum()
+}
+
+/// Axis-aligned bounding box `(min, max)` of all positions. For no positions, `min` is `+∞`
+/// and `max` is `−∞` in every coordinate.
+#[must_use]
+pub fn bounding_box(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in positions {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Length of the bounding-box diagonal; `0` for no positions.
+#[must_use]
+pub fn bbox_diagonal(positions: &[[f64; 3]]) -> f64 {
+    if positions.is_empty() {
+        return 0.0;
+    }
+    let (lo, hi) = bounding_box(positions);
+    norm(&sub(&lo, &hi))
+}
+
+/// The interior angle in radians at each corner, `#F` entries of `[θ0, θ1, θ2]` where `θi` is
+/// the angle at `triangles[f][i]`. Computed as `atan2(|u × v|, u · v)`, accurate for angles
+/// near 0 and π. A corner whose two edges include a zero-length one gets angle 0 (and an
+/// exactly collinear triangle has angles 0, 0 and π).
+#[must_use]
+pub fn corner_angles(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f64; 3]> {
+    triangles
+        .iter()
+        .map(|t| {
+            let p = corners(positions, t);
+            std::array::from_fn(|i| {
+                let u = sub(&p[i], &p[(i + 1) % 3]);
+                let v = sub(&p[i], &p[(i + 2) % 3]);
+                norm(&cross(&u, &v)).atan2(dot(&u, &v))
+            })
+        })
+        .collect()
+}
+
+/// Cotangent of the angle at each corner, `#F` entries of `[c0, c1, c2]`; `ci` belongs to the
+/// angle at corner `i`, which is opposite the edge from corner `i + 1` to corner `i + 2`
+/// (indices mod 3), the edge it weights in the cotangent Laplacian.
+///
+/// Computed as `(u · v) / |u × v|` with `u`, `v` the edges leaving the corner. For a
+/// zero-area triangle (`|u × v| = 0`) all three entries are `0`: such a face contributes no
+/// stiffness, which is the limit that keeps the Laplacian finite (clean meshes with
+/// [`crate::clean()`] to drop them instead).
+#[must_use]
+pub fn corner_cotangents(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f64; 3]> {
+    triangles
+        .iter()
+        .map(|t| {
+            let p = corners(positions, t);
+            let twice_area = norm(&cross(&sub(&p[0], &p[1]), &sub(&p[0], &p[2])));
+            if twice_area == 0.0 {
+                return [0.0; 3];
+            }
+            std::array::from_fn(|i| {
+                let u = sub(&p[i], &p[(i + 1) % 3]);
+                let v = sub(&p[i], &p[(i + 2) % 3]);
+                // |u × v| is twice the area from every corner; using the common value keeps
+                // the three cotangents consistent (they satisfy c0c1 + c1c2 + c2c0 = 1).
+                dot(&u, &v) / twice_area
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RIGHT: [[f64; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+
+    #[test]
+    fn right_triangle() {
+        let t = [[0u32, 1, 2]];
+        assert_eq!(face_areas(&RIGHT, &t), vec![0.5]);
+        assert_eq!(face_normals(&RIGHT, &t), vec![[0.0, 0.0, 1.0]]);
+        let a = corner_angles(&RIGHT, &t)[0];
+        let q = std::f64::consts::FRAC_PI_4;
+        assert!((a[0] - 2.0 * q).abs() < 1e-15 && (a[1] - q).abs() < 1e-15);
+        let c = corner_cotangents(&RIGHT, &t)[0];
+        assert!(c[0].abs() < 1e-15 && (c[1] - 1.0).abs() < 1e-15 && (c[2] - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn degenerate_triangle_is_finite() {
+        let p = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]];
+        let t = [[0u32, 1, 2]];
+        assert_eq!(face_normals(&p, &t), vec![[0.0; 3]]);
+        assert_eq!(corner_cotangents(&p, &t), vec![[0.0; 3]]);
+        let a = corner_angles(&p, &t)[0];
+        assert_eq!(a[0], 0.0);
+        assert!((a[1] - std::f64::consts::PI).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bbox_of_nothing() {
+        assert_eq!(bbox_diagonal(&[]), 0.0);
+        assert_eq!(bbox_diagonal(&RIGHT), 2f64.sqrt());
+    }
+}

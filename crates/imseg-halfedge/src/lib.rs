@@ -25,4 +25,6 @@ mod soup;
 
 pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
 pub use soup::TriangleSoup;
-// The core helper adds: pub use clean::{...}; pub use error::MeshError; pub use mesh::HalfedgeMesh;
+pub use clean::{CleanConfig, CleanReport, Cleaned, NonManifoldPolicy, clean};
+pub use error::MeshError;
+pub use mesh::{Components, HalfedgeMesh, OutgoingHalfedges};
