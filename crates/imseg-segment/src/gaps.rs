@@ -186,9 +186,17 @@ fn score(lam: &[f64], c: usize, k: usize, rule: GapRule) -> f64 {
                     count += 1;
                 }
             }
-            let local = if count > 0 { sum / count as f64 } else { global };
+            let local = if count > 0 {
+                sum / count as f64
+            } else {
+                global
+            };
             let reference = local.max(1e-6 * global);
-            if reference > 0.0 { gap / reference } else { 0.0 }
+            if reference > 0.0 {
+                gap / reference
+            } else {
+                0.0
+            }
         }
     }
 }
