@@ -1,0 +1,572 @@
+//! Garland–Heckbert edge collapse on a mutable triangle structure.
+//!
+//! References: M. Garland, P. S. Heckbert, "Surface simplification using quadric error
+//! metrics", SIGGRAPH 1997 (quadrics, optimal placement, boundary constraint planes);
+//! T. K. Dey, H. Edelsbrunner, S. Guha, D. V. Nekhayev, "Topology preserving edge contraction",
+//! Publ. Inst. Math. 1999 (the link condition, with a virtual vertex closing each boundary).
+//!
+//! Stages, in the order [`Collapser::run`] executes them: face quadrics (area weighted) and
+//! boundary constraint planes → one heap entry per edge → pop the cheapest edge, discard it
+//! if stale (version stamps of its endpoints changed since it was pushed), check the link
+//! condition, normal flips and triangle quality → collapse → re-push the edges around the
+//! merged vertex. When the heap runs dry before the target, all remaining edges are pushed
+//! again (a rejected edge may have become valid when its neighbourhood moved), until a full
+//! pass collapses nothing.
+//!
+//! The structure is meshoptimizer-like rather than a halfedge: a face array with tombstones
+//! and per-vertex incident-face lists, which makes a collapse a few list edits.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use rayon::prelude::*;
+
+use crate::config::DecimateConfig;
+use crate::geometry::{area_normal, dot, norm2, sub, triangle_quality};
+use crate::quadric::{Placement, Quadric, place};
+use crate::topology::Topology;
+
+/// A heap entry: edge `(a, b)`, `a < b`, with the versions of both endpoints when pushed.
+/// Ordered so that `BinaryHeap` pops the smallest cost first, ties by `(a, b)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Entry {
+    /// `f64::to_bits` of a non-negative cost, which orders like the value.
+    cost_bits: u64,
+    a: u32,
+    b: u32,
+    version_a: u32,
+    version_b: u32,
+}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        (other.cost_bits, other.a, other.b).cmp(&(self.cost_bits, self.a, self.b))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// Counters of one collapse sequence.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Counters {
+    pub(crate) collapses: usize,
+    pub(crate) rejected_link: usize,
+    pub(crate) rejected_flip: usize,
+    pub(crate) rejected_quality: usize,
+    pub(crate) rejected_boundary: usize,
+    /// Largest `sqrt(Q/W)` of a performed collapse (absolute length units).
+    pub(crate) max_error: f64,
+}
+
+/// A compacted state of the collapse sequence.
+#[derive(Debug, Clone)]
+pub(crate) struct Snapshot {
+    pub(crate) positions: Vec<[f64; 3]>,
+    pub(crate) triangles: Vec<[u32; 3]>,
+    /// Fine vertex -> coarse vertex it was merged into (itself if it survived).
+    pub(crate) representative: Vec<u32>,
+    pub(crate) counters: Counters,
+}
+
+/// Why an edge cannot be collapsed now.
+enum Reject {
+    Link,
+    Boundary,
+    Flip,
+    Quality,
+}
+
+/// The mutable mesh and the collapse queue.
+pub(crate) struct Collapser<'c> {
+    config: &'c DecimateConfig,
+    pos: Vec<[f64; 3]>,
+    quadric: Vec<Quadric>,
+    faces: Vec<[u32; 3]>,
+    face_alive: Vec<bool>,
+    vertex_faces: Vec<Vec<u32>>,
+    vertex_alive: Vec<bool>,
+    boundary: Vec<bool>,
+    version: Vec<u32>,
+    /// Vertex a removed vertex was merged into (itself while alive).
+    parent: Vec<u32>,
+    mark: Vec<u32>,
+    stamp: u32,
+    n_alive: usize,
+    heap: BinaryHeap<Entry>,
+    counters: Counters,
+}
+
+impl<'c> Collapser<'c> {
+    /// Sets up quadrics and adjacency for a mesh that passed [`crate::topology::validate`].
+    pub(crate) fn new(
+        triangles: &[[u32; 3]],
+        positions: &[[f64; 3]],
+        topo: &Topology,
+        config: &'c DecimateConfig,
+    ) -> Self {
+        let n = positions.len();
+        // Area-weighted face planes: weight = area, so Q/W is an area-averaged squared
+        // distance.
+        let face_quadrics: Vec<Quadric> = triangles
+            .par_iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| positions[v as usize]);
+                let nrm = area_normal(a, b, c);
+                let len = norm2(nrm).sqrt();
+                if len > 0.0 {
+                    let unit = nrm.map(|x| x / len);
+                    Quadric::plane(unit, a, 0.5 * len, true)
+                } else {
+                    Quadric::default()
+                }
+            })
+            .collect();
+        let mut quadric: Vec<Quadric> = (0..n)
+            .into_par_iter()
+            .map(|v| {
+                let mut q = Quadric::default();
+                for &f in topo.vertex_faces.of(v) {
+                    q.add_assign(&face_quadrics[f as usize]);
+                }
+                q
+            })
+            .collect();
+        // Boundary edges get a plane through the edge, perpendicular to its face, weighted
+        // boundary_weight · |e|², so moving a boundary vertex off the boundary curve costs.
+        if config.boundary_weight > 0.0 {
+            for &(a, b, f) in &topo.boundary_edges {
+                let [p0, p1, p2] = triangles[f as usize].map(|v| positions[v as usize]);
+                let nf = area_normal(p0, p1, p2);
+                let pa = positions[a as usize];
+                let e = sub(positions[b as usize], pa);
+                let m = crate::geometry::cross(e, nf);
+                let len = norm2(m).sqrt();
+                if len > 0.0 {
+                    let unit = m.map(|x| x / len);
+                    let q = Quadric::plane(unit, pa, config.boundary_weight * norm2(e), false);
+                    quadric[a as usize].add_assign(&q);
+                    quadric[b as usize].add_assign(&q);
+                }
+            }
+        }
+        let vertex_faces: Vec<Vec<u32>> = (0..n)
+            .into_par_iter()
+            .map(|v| topo.vertex_faces.of(v).to_vec())
+            .collect();
+        let mut c = Self {
+            config,
+            pos: positions.to_vec(),
+            quadric,
+            faces: triangles.to_vec(),
+            face_alive: vec![true; triangles.len()],
+            vertex_faces,
+            vertex_alive: vec![true; n],
+            boundary: topo.boundary_vertex.clone(),
+            version: vec![0; n],
+            parent: (0..n as u32).collect(),
+            mark: vec![0; n],
+            stamp: 0,
+            n_alive: n,
+            heap: BinaryHeap::new(),
+            counters: Counters::default(),
+        };
+        c.push_all_edges();
+        c
+    }
+
+    /// Number of vertices still alive.
+    #[cfg(test)]
+    pub(crate) fn n_alive(&self) -> usize {
+        self.n_alive
+    }
+
+    /// Counters so far.
+    #[cfg(test)]
+    pub(crate) fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// `Q/W` at the best placement for edge `(a, b)`, and that placement.
+    fn evaluate(&self, a: u32, b: u32) -> (f64, Placement) {
+        let q = self.quadric[a as usize].sum(&self.quadric[b as usize]);
+        let p = place(
+            &q,
+            self.pos[a as usize],
+            self.pos[b as usize],
+            self.config.optimal_placement,
+        );
+        let cost = if q.w > 0.0 { p.cost / q.w } else { p.cost };
+        (cost.max(0.0), p)
+    }
+
+    fn entry(&self, a: u32, b: u32) -> Entry {
+        let (a, b) = if a < b { (a, b) } else { (b, a) };
+        let (cost, _) = self.evaluate(a, b);
+        Entry {
+            cost_bits: cost.to_bits(),
+            a,
+            b,
+            version_a: self.version[a as usize],
+            version_b: self.version[b as usize],
+        }
+    }
+
+    /// Pushes every edge of the current mesh once (interior edges from their smaller endpoint,
+    /// boundary edges from their origin), replacing the heap.
+    fn push_all_edges(&mut self) {
+        let edges: Vec<(u32, u32)> = (0..self.pos.len())
+            .into_par_iter()
+            .flat_map_iter(|v| {
+                let v = v as u32;
+                let faces = &self.vertex_faces[v as usize];
+                let mut out = Vec::new();
+                if self.vertex_alive[v as usize] {
+                    for &f in faces {
+                        let (_, next, _) = crate::topology::rotate_to(self.faces[f as usize], v);
+                        let twin = faces.iter().any(|&g| {
+                            let (_, _, prev) =
+                                crate::topology::rotate_to(self.faces[g as usize], v);
+                            prev == next
+                        });
+                        if v < next || !twin {
+                            out.push((v, next));
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        let entries: Vec<Entry> = edges.par_iter().map(|&(a, b)| self.entry(a, b)).collect();
+        self.heap = BinaryHeap::from(entries);
+    }
+
+    fn next_stamp(&mut self) -> u32 {
+        if self.stamp >= u32::MAX - 4 {
+            self.mark.fill(0);
+            self.stamp = 0;
+        }
+        self.stamp += 2;
+        self.stamp
+    }
+
+    fn face_has(&self, f: u32, v: u32) -> bool {
+        self.faces[f as usize].contains(&v)
+    }
+
+    /// Number of faces around `a` that contain `b`.
+    fn shared_faces(&self, a: u32, b: u32) -> usize {
+        self.vertex_faces[a as usize]
+            .iter()
+            .filter(|&&f| self.face_has(f, b))
+            .count()
+    }
+
+    /// Whether a face `{a, c, d}` exists.
+    fn has_face(&self, a: u32, c: u32, d: u32) -> bool {
+        self.vertex_faces[a as usize]
+            .iter()
+            .any(|&f| self.face_has(f, c) && self.face_has(f, d))
+    }
+
+    /// The link condition of edge `(a, b)` with a virtual vertex coning off each boundary:
+    /// the common neighbours of `a` and `b` are exactly the vertices opposite the edge, and
+    /// no triangle `(x, c, d)` of the link of both exists.
+    fn check_link(&mut self, a: u32, b: u32) -> Result<(), Reject> {
+        let s = self.next_stamp();
+        let mut opposite = [u32::MAX; 2];
+        let mut n_opposite = 0;
+        for &f in &self.vertex_faces[a as usize] {
+            let t = self.faces[f as usize];
+            for x in t {
+                if x != a {
+                    self.mark[x as usize] = s;
+                }
+            }
+            if t.contains(&b) {
+                if n_opposite == 2 {
+                    return Err(Reject::Link);
+                }
+                opposite[n_opposite] = t.into_iter().find(|&x| x != a && x != b).unwrap_or(a);
+                n_opposite += 1;
+            }
+        }
+        let mut common = 0;
+        for &f in &self.vertex_faces[b as usize] {
+            for x in self.faces[f as usize] {
+                if x != a && x != b && self.mark[x as usize] == s {
+                    self.mark[x as usize] = s + 1;
+                    common += 1;
+                }
+            }
+        }
+        match n_opposite {
+            2 => {
+                // Both ends on a boundary but the edge is interior: the virtual vertex is a
+                // common neighbour, and the collapse would pinch the surface.
+                if self.boundary[a as usize] && self.boundary[b as usize] {
+                    return Err(Reject::Boundary);
+                }
+                if common != 2 {
+                    return Err(Reject::Link);
+                }
+                let [c, d] = opposite;
+                if self.has_face(a, c, d) && self.has_face(b, c, d) {
+                    // A tetrahedron: collapsing it would leave a doubled triangle.
+                    return Err(Reject::Link);
+                }
+            }
+            1 => {
+                if common != 1 {
+                    return Err(Reject::Link);
+                }
+                let c = opposite[0];
+                if self.shared_faces(a, c) == 1 && self.shared_faces(b, c) == 1 {
+                    // The boundary loop is the triangle (a, b, c): it would vanish.
+                    return Err(Reject::Boundary);
+                }
+            }
+            _ => return Err(Reject::Link),
+        }
+        Ok(())
+    }
+
+    /// Normal flip and triangle quality of the faces that survive the collapse of `(a, b)`
+    /// to position `p`.
+    fn check_geometry(&self, a: u32, b: u32, p: [f64; 3]) -> Result<(), Reject> {
+        let min_q = self.config.min_triangle_quality;
+        let flip = self.config.flip_threshold;
+        for (moving, other) in [(a, b), (b, a)] {
+            for &f in &self.vertex_faces[moving as usize] {
+                let t = self.faces[f as usize];
+                if t.contains(&other) {
+                    continue;
+                }
+                let old = t.map(|v| self.pos[v as usize]);
+                let new = t.map(|v| if v == moving { p } else { self.pos[v as usize] });
+                let n0 = area_normal(old[0], old[1], old[2]);
+                let n1 = area_normal(new[0], new[1], new[2]);
+                let l0 = norm2(n0).sqrt();
+                let l1 = norm2(n1).sqrt();
+                if l1 == 0.0 {
+                    return Err(Reject::Quality);
+                }
+                if l0 > 0.0 && dot(n0, n1) < flip * l0 * l1 {
+                    return Err(Reject::Flip);
+                }
+                if min_q > 0.0 {
+                    let q1 = triangle_quality(new[0], new[1], new[2]);
+                    if q1 < min_q && q1 < triangle_quality(old[0], old[1], old[2]) {
+                        return Err(Reject::Quality);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Merges `remove` into `keep` at `p`.
+    fn collapse(&mut self, keep: u32, remove: u32, p: [f64; 3]) {
+        let faces_r = std::mem::take(&mut self.vertex_faces[remove as usize]);
+        for &f in &faces_r {
+            let t = self.faces[f as usize];
+            if t.contains(&keep) {
+                self.face_alive[f as usize] = false;
+                for x in t {
+                    if x != remove {
+                        let list = &mut self.vertex_faces[x as usize];
+                        if let Some(i) = list.iter().position(|&g| g == f) {
+                            list.swap_remove(i);
+                        }
+                    }
+                }
+            }
+        }
+        for &f in &faces_r {
+            if self.face_alive[f as usize] {
+                for x in &mut self.faces[f as usize] {
+                    if *x == remove {
+                        *x = keep;
+                    }
+                }
+                self.vertex_faces[keep as usize].push(f);
+            }
+        }
+        let (k, r) = (keep as usize, remove as usize);
+        self.pos[k] = p;
+        let qr = self.quadric[r];
+        self.quadric[k].add_assign(&qr);
+        self.boundary[k] |= self.boundary[r];
+        self.version[k] = self.version[k].wrapping_add(1);
+        self.vertex_alive[r] = false;
+        self.parent[r] = keep;
+        self.n_alive -= 1;
+        self.counters.collapses += 1;
+        // Re-rank the edges around the merged vertex.
+        let s = self.next_stamp();
+        self.mark[k] = s;
+        let mut neighbours = Vec::with_capacity(12);
+        for &f in &self.vertex_faces[k] {
+            for x in self.faces[f as usize] {
+                if self.mark[x as usize] != s {
+                    self.mark[x as usize] = s;
+                    neighbours.push(x);
+                }
+            }
+        }
+        for w in neighbours {
+            let e = self.entry(keep, w);
+            self.heap.push(e);
+        }
+    }
+
+    /// Collapses until `n_alive <= target_vertices` or the next error exceeds `max_error`
+    /// (absolute length), or no valid collapse is left. Returns whether the vertex target was
+    /// met (always `true` for a pure error target, `target_vertices = 0`, that stopped on the
+    /// error bound).
+    pub(crate) fn run(&mut self, target_vertices: usize, max_error: f64) -> bool {
+        let max_cost = max_error * max_error;
+        loop {
+            let mut collapsed_this_pass = 0usize;
+            while self.n_alive > target_vertices {
+                let Some(e) = self.heap.pop() else { break };
+                let (a, b) = (e.a, e.b);
+                if !self.vertex_alive[a as usize]
+                    || !self.vertex_alive[b as usize]
+                    || self.version[a as usize] != e.version_a
+                    || self.version[b as usize] != e.version_b
+                {
+                    continue;
+                }
+                let cost = f64::from_bits(e.cost_bits);
+                if cost > max_cost {
+                    // Everything left costs more: the error target is met.
+                    self.heap.push(e);
+                    return target_vertices == 0;
+                }
+                let (_, placement) = self.evaluate(a, b);
+                let verdict = self
+                    .check_link(a, b)
+                    .and_then(|()| self.check_geometry(a, b, placement.position));
+                match verdict {
+                    Ok(()) => {
+                        let (keep, remove) = if placement.keep_a { (a, b) } else { (b, a) };
+                        self.counters.max_error = self.counters.max_error.max(cost.sqrt());
+                        self.collapse(keep, remove, placement.position);
+                        collapsed_this_pass += 1;
+                    }
+                    Err(Reject::Link) => self.counters.rejected_link += 1,
+                    Err(Reject::Boundary) => self.counters.rejected_boundary += 1,
+                    Err(Reject::Flip) => self.counters.rejected_flip += 1,
+                    Err(Reject::Quality) => self.counters.rejected_quality += 1,
+                }
+            }
+            if self.n_alive <= target_vertices {
+                return true;
+            }
+            if collapsed_this_pass == 0 {
+                return target_vertices == 0 && max_error.is_finite();
+            }
+            // Some rejected edges may be valid now that their neighbourhood moved.
+            self.push_all_edges();
+        }
+    }
+
+    /// The current mesh, compacted: alive vertices in increasing input order, alive faces in
+    /// increasing input order.
+    pub(crate) fn snapshot(&self) -> Snapshot {
+        let n = self.pos.len();
+        let mut new_index = vec![u32::MAX; n];
+        let mut positions = Vec::with_capacity(self.n_alive);
+        for v in 0..n {
+            if self.vertex_alive[v] {
+                new_index[v] = positions.len() as u32;
+                positions.push(self.pos[v]);
+            }
+        }
+        let triangles: Vec<[u32; 3]> = self
+            .faces
+            .iter()
+            .zip(&self.face_alive)
+            .filter(|&(_, &alive)| alive)
+            .map(|(t, _)| t.map(|v| new_index[v as usize]))
+            .collect();
+        // Follow parent chains to the alive root; chains are short on average, and each
+        // vertex's root is memoized as the chain is resolved in increasing vertex order.
+        let mut root = vec![u32::MAX; n];
+        for v in 0..n {
+            let mut r = v;
+            let mut path = Vec::new();
+            while !self.vertex_alive[r] && root[r] == u32::MAX {
+                path.push(r);
+                r = self.parent[r] as usize;
+            }
+            let top = if self.vertex_alive[r] {
+                r as u32
+            } else {
+                root[r]
+            };
+            for x in path {
+                root[x] = top;
+            }
+            root[v] = top;
+        }
+        let representative = root.iter().map(|&r| new_index[r as usize]).collect();
+        Snapshot {
+            positions,
+            triangles,
+            representative,
+            counters: self.counters,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::topology::validate;
+
+    /// Octahedron: 6 vertices, 8 faces, closed genus 0.
+    fn octahedron() -> (Vec<[u32; 3]>, Vec<[f64; 3]>) {
+        let p = vec![
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+        ];
+        let t = vec![
+            [0, 2, 4],
+            [2, 1, 4],
+            [1, 3, 4],
+            [3, 0, 4],
+            [2, 0, 5],
+            [1, 2, 5],
+            [3, 1, 5],
+            [0, 3, 5],
+        ];
+        (t, p)
+    }
+
+    #[test]
+    fn octahedron_stops_at_a_tetrahedron() {
+        let (t, p) = octahedron();
+        let topo = validate(&t, &p).unwrap();
+        let config = DecimateConfig {
+            min_triangle_quality: 0.0,
+            flip_threshold: -1.0 + 1e-9,
+            ..DecimateConfig::default()
+        };
+        let mut c = Collapser::new(&t, &p, &topo, &config);
+        let reached = c.run(1, f64::INFINITY);
+        assert!(!reached);
+        assert_eq!(c.n_alive(), 4);
+        let s = c.snapshot();
+        assert_eq!(s.triangles.len(), 4);
+        assert!(c.counters().rejected_link > 0);
+    }
+}

@@ -1,0 +1,314 @@
+//! The entry points: one decimation, or a hierarchy of levels from one collapse sequence.
+
+use imseg_halfedge::HalfedgeMesh;
+use sprs::CsMat;
+
+use crate::collapse::{Collapser, Counters, Snapshot};
+use crate::config::{DecimateConfig, Decimator, Target};
+use crate::geometry::{bounding_box, dist2};
+use crate::prolongation::prolongation_with_stats;
+use crate::topology::{Topology, validate};
+use crate::{DecimateError, meshopt_backend};
+
+/// What a decimation reached. Counts are of the coarse mesh; rejection counters count
+/// rejection events (an edge rejected, re-ranked and rejected again counts twice).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct DecimateReport {
+    /// The simplifier that ran.
+    pub decimator: Decimator,
+    /// Vertices of the input.
+    pub n_input_vertices: usize,
+    /// Triangles of the input.
+    pub n_input_faces: usize,
+    /// Vertices of the coarse mesh.
+    pub n_vertices: usize,
+    /// Triangles of the coarse mesh.
+    pub n_faces: usize,
+    /// Largest collapse error relative to the input's bounding-box diagonal. For
+    /// [`Decimator::Qem`] the error of a collapse is `sqrt(Q(p) / W)` (area-weighted RMS
+    /// distance of the new vertex to the planes of the original triangles it stands for);
+    /// for [`Decimator::Meshopt`] it is meshoptimizer's `result_error`, which measures the
+    /// same kind of quadric distance.
+    pub max_error_relative: f64,
+    /// Largest distance from a fine vertex to its image under `P` (its closest point on the
+    /// coarse surface, as `P` found it), relative to the bounding-box diagonal: a one-sided
+    /// Hausdorff distance sampled at the fine vertices.
+    pub max_projection_distance_relative: f64,
+    /// Fine vertices whose prolongation row needed the global spatial search.
+    pub n_projection_fallbacks: usize,
+    /// Edge collapses performed (for meshopt: vertices removed).
+    pub collapses: usize,
+    /// Collapses rejected by the link condition (they would make the mesh non-manifold or
+    /// change its topology; this includes "never below a tetrahedron").
+    pub rejected_link: usize,
+    /// Collapses rejected because a surviving triangle's normal would turn too far.
+    pub rejected_flip: usize,
+    /// Collapses rejected because they would create a poor triangle.
+    pub rejected_quality: usize,
+    /// Collapses rejected because they would pinch or close a boundary loop.
+    pub rejected_boundary: usize,
+    /// Whether the target was met: `n_vertices <= target` for a vertex target; always
+    /// `true` for an error target (the error bound is never exceeded).
+    pub target_reached: bool,
+}
+
+/// A coarse mesh with the maps back to the fine mesh.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct Decimation {
+    /// Coarse vertex positions, #V_coarse entries.
+    pub positions: Vec<[f64; 3]>,
+    /// Coarse triangles, #F_coarse entries indexing `positions`, oriented like the input.
+    pub triangles: Vec<[u32; 3]>,
+    /// Diagnostics.
+    pub report: DecimateReport,
+    /// #V_fine entries: the coarse vertex each fine vertex was collapsed into (for meshopt:
+    /// its nearest surviving vertex along mesh edges). Surviving vertices map to themselves.
+    pub representative: Vec<u32>,
+    /// The prolongation `P`, #V_fine by #V_coarse, CSR: rows are barycentric coordinates of
+    /// each fine vertex's closest point on the coarse surface (see [`crate::prolongation`]).
+    /// A coarse function `f_c` becomes the fine function `P f_c`.
+    pub prolongation: CsMat<f64>,
+}
+
+/// Decimates a halfedge mesh: [`decimate_triangles`] on `mesh.triangles()`.
+///
+/// `positions` has `mesh.n_vertices()` entries. The mesh must have no isolated vertices
+/// (`imseg_halfedge::clean` removes them).
+///
+/// # Errors
+/// As [`decimate_triangles`], plus [`DecimateError::InvalidInput`] when `positions` does not
+/// match the mesh.
+pub fn decimate(
+    mesh: &HalfedgeMesh,
+    positions: &[[f64; 3]],
+    config: &DecimateConfig,
+) -> Result<Decimation, DecimateError> {
+    check_len(mesh, positions)?;
+    decimate_triangles(mesh.triangles(), positions, config)
+}
+
+/// A hierarchy of levels of a halfedge mesh: [`decimate_levels_triangles`] on
+/// `mesh.triangles()`.
+///
+/// # Errors
+/// As [`decimate_levels_triangles`], plus [`DecimateError::InvalidInput`] when `positions`
+/// does not match the mesh.
+pub fn decimate_levels(
+    mesh: &HalfedgeMesh,
+    positions: &[[f64; 3]],
+    targets: &[usize],
+    config: &DecimateConfig,
+) -> Result<Vec<Decimation>, DecimateError> {
+    check_len(mesh, positions)?;
+    decimate_levels_triangles(mesh.triangles(), positions, targets, config)
+}
+
+fn check_len(mesh: &HalfedgeMesh, positions: &[[f64; 3]]) -> Result<(), DecimateError> {
+    if positions.len() == mesh.n_vertices() {
+        Ok(())
+    } else {
+        Err(DecimateError::InvalidInput(format!(
+            "{} positions for a mesh of {} vertices",
+            positions.len(),
+            mesh.n_vertices()
+        )))
+    }
+}
+
+/// Decimates the mesh `triangles` over `positions` as `config` says.
+///
+/// - `triangles`: #F triangles, an oriented 2-manifold (possibly with boundary, any number of
+///   components and any genus), every vertex in some triangle.
+/// - `positions`: #V points.
+///
+/// The result keeps the genus, the number of components and the number of boundary loops;
+/// a closed genus-0 component never goes below a tetrahedron. A target that cannot be met
+/// is reported in [`DecimateReport::target_reached`], not as an error.
+///
+/// # Errors
+/// [`DecimateError`] when the input is empty, not an oriented manifold, has isolated vertices
+/// or non-finite positions, or `config` is out of range.
+pub fn decimate_triangles(
+    triangles: &[[u32; 3]],
+    positions: &[[f64; 3]],
+    config: &DecimateConfig,
+) -> Result<Decimation, DecimateError> {
+    config.validate()?;
+    let topo = validate(triangles, positions)?;
+    let diag = diagonal(positions);
+    let (target_vertices, max_error) = match config.target {
+        Target::Vertices(n) => (n.max(1), f64::INFINITY),
+        Target::MaxError(e) => (0, e * diag),
+    };
+    match config.decimator {
+        Decimator::Qem => {
+            let mut c = Collapser::new(triangles, positions, &topo, config);
+            let reached = c.run(target_vertices, max_error);
+            Ok(finish(
+                positions,
+                triangles.len(),
+                c.snapshot(),
+                reached,
+                diag,
+                config.decimator,
+            ))
+        }
+        Decimator::Meshopt => run_meshopt(
+            triangles,
+            positions,
+            &topo,
+            target_vertices,
+            max_error,
+            diag,
+        ),
+    }
+}
+
+/// One collapse sequence snapshotted at several vertex counts: a hierarchy of proxies in one
+/// pass, each with its own prolongation from the *fine* mesh.
+///
+/// `targets` must be strictly decreasing (e.g. `[5000, 4000, 3000, 2000]`); `config.target`
+/// is ignored. Returns one [`Decimation`] per target, in the order given. Targets at or above
+/// the input size give the input itself (with identity `P`); when the sequence stalls, the
+/// remaining levels are the stalled mesh with `target_reached = false`. With
+/// [`Decimator::Meshopt`] each level is a separate meshopt run from the fine mesh.
+///
+/// # Errors
+/// As [`decimate_triangles`], plus [`DecimateError::InvalidInput`] for empty or
+/// non-decreasing `targets`.
+pub fn decimate_levels_triangles(
+    triangles: &[[u32; 3]],
+    positions: &[[f64; 3]],
+    targets: &[usize],
+    config: &DecimateConfig,
+) -> Result<Vec<Decimation>, DecimateError> {
+    config.validate()?;
+    if targets.is_empty() || targets.windows(2).any(|w| w[1] >= w[0]) || targets.contains(&0) {
+        return Err(DecimateError::InvalidInput(format!(
+            "level targets {targets:?} must be non-empty, positive and strictly decreasing"
+        )));
+    }
+    let topo = validate(triangles, positions)?;
+    let diag = diagonal(positions);
+    match config.decimator {
+        Decimator::Qem => {
+            let mut c = Collapser::new(triangles, positions, &topo, config);
+            let mut snaps = Vec::with_capacity(targets.len());
+            for &t in targets {
+                let reached = c.run(t, f64::INFINITY);
+                snaps.push((c.snapshot(), reached));
+            }
+            Ok(snaps
+                .into_iter()
+                .map(|(s, reached)| {
+                    finish(
+                        positions,
+                        triangles.len(),
+                        s,
+                        reached,
+                        diag,
+                        config.decimator,
+                    )
+                })
+                .collect())
+        }
+        Decimator::Meshopt => targets
+            .iter()
+            .map(|&t| run_meshopt(triangles, positions, &topo, t, f64::INFINITY, diag))
+            .collect(),
+    }
+}
+
+/// Bounding-box diagonal (1 for a single point, so relative errors stay finite).
+fn diagonal(positions: &[[f64; 3]]) -> f64 {
+    let d = bounding_box(positions)
+        .map(|(lo, hi)| dist2(lo, hi).sqrt())
+        .unwrap_or(0.0);
+    if d > 0.0 { d } else { 1.0 }
+}
+
+/// Builds `P` and the report for a snapshot.
+fn finish(
+    fine_positions: &[[f64; 3]],
+    n_input_faces: usize,
+    s: Snapshot,
+    reached: bool,
+    diag: f64,
+    decimator: Decimator,
+) -> Decimation {
+    let (p, stats) = prolongation_with_stats(
+        fine_positions,
+        &s.positions,
+        &s.triangles,
+        &s.representative,
+    );
+    let Counters {
+        collapses,
+        rejected_link,
+        rejected_flip,
+        rejected_quality,
+        rejected_boundary,
+        max_error,
+    } = s.counters;
+    Decimation {
+        report: DecimateReport {
+            decimator,
+            n_input_vertices: fine_positions.len(),
+            n_input_faces,
+            n_vertices: s.positions.len(),
+            n_faces: s.triangles.len(),
+            max_error_relative: max_error / diag,
+            max_projection_distance_relative: stats.max_distance / diag,
+            n_projection_fallbacks: stats.n_global,
+            collapses,
+            rejected_link,
+            rejected_flip,
+            rejected_quality,
+            rejected_boundary,
+            target_reached: reached,
+        },
+        positions: s.positions,
+        triangles: s.triangles,
+        representative: s.representative,
+        prolongation: p,
+    }
+}
+
+fn run_meshopt(
+    triangles: &[[u32; 3]],
+    positions: &[[f64; 3]],
+    topo: &Topology,
+    target_vertices: usize,
+    max_error: f64,
+    diag: f64,
+) -> Result<Decimation, DecimateError> {
+    let r = meshopt_backend::simplify(triangles, positions, topo, target_vertices, max_error);
+    if r.triangles.is_empty() {
+        return Err(DecimateError::InvalidInput(format!(
+            "meshopt::simplify returned no triangles for {} vertices / {} faces",
+            positions.len(),
+            triangles.len()
+        )));
+    }
+    let reached = target_vertices == 0 || r.positions.len() <= target_vertices;
+    let snapshot = Snapshot {
+        counters: Counters {
+            collapses: positions.len() - r.positions.len(),
+            max_error: r.error,
+            ..Counters::default()
+        },
+        positions: r.positions,
+        triangles: r.triangles,
+        representative: r.representative,
+    };
+    Ok(finish(
+        positions,
+        triangles.len(),
+        snapshot,
+        reached,
+        diag,
+        Decimator::Meshopt,
+    ))
+}

@@ -1,0 +1,458 @@
+//! Integration tests of `imseg-decimate`: prolongation identities, topology preservation,
+//! targets that cannot be met, determinism, levels, the meshopt backend and PSB meshes.
+
+use std::path::Path;
+
+use imseg_decimate::{
+    DecimateConfig, DecimateError, Decimation, Decimator, Target, decimate, decimate_levels,
+    decimate_triangles, prolongation, representative_prolongation,
+};
+use imseg_halfedge::{CleanConfig, HalfedgeMesh, TriangleSoup, clean, generators};
+use sprs::CsMat;
+
+/// Topological signature: (components, per-component genus, per-component boundary loops).
+fn topology(n_vertices: usize, triangles: &[[u32; 3]]) -> (usize, Vec<Option<u32>>, Vec<usize>) {
+    let mesh = HalfedgeMesh::from_triangles(n_vertices, triangles)
+        .expect("decimated mesh must be a valid manifold");
+    mesh.validate().expect("halfedge invariants");
+    (
+        mesh.components().n,
+        mesh.genus(),
+        mesh.boundary_loop_counts(),
+    )
+}
+
+fn mesh_of(soup: &TriangleSoup) -> HalfedgeMesh {
+    HalfedgeMesh::from_triangles(soup.positions.len(), &soup.triangles)
+        .expect("generator output is manifold")
+}
+
+/// `P x` for a dense vector.
+fn apply(p: &CsMat<f64>, x: &[f64]) -> Vec<f64> {
+    p.outer_iterator()
+        .map(|row| row.iter().map(|(j, &w)| w * x[j]).sum())
+        .collect()
+}
+
+/// The structural properties every prolongation must have.
+fn assert_prolongation_shape(p: &CsMat<f64>, n_fine: usize, n_coarse: usize) {
+    assert!(p.is_csr());
+    assert_eq!(p.shape(), (n_fine, n_coarse));
+    for (i, row) in p.outer_iterator().enumerate() {
+        assert!(
+            (1..=3).contains(&row.nnz()),
+            "row {i} has {} non-zeros",
+            row.nnz()
+        );
+        let mut s = 0.0;
+        for (_, &w) in row.iter() {
+            assert!(w >= 0.0, "row {i} has a negative weight {w}");
+            s += w;
+        }
+        // Rows are normalized after the barycentric solve: only rounding separates s from 1.
+        assert!((s - 1.0).abs() < 1e-12, "row {i} sums to {s}");
+    }
+}
+
+/// Checks everything that must hold for any decimation of a manifold.
+fn assert_consistent(fine: &TriangleSoup, d: &Decimation) {
+    assert_eq!(d.report.n_vertices, d.positions.len());
+    assert_eq!(d.report.n_faces, d.triangles.len());
+    assert_eq!(d.representative.len(), fine.positions.len());
+    assert!(
+        d.representative
+            .iter()
+            .all(|&r| (r as usize) < d.positions.len())
+    );
+    assert_prolongation_shape(&d.prolongation, fine.positions.len(), d.positions.len());
+    assert_eq!(
+        topology(d.positions.len(), &d.triangles),
+        topology(fine.positions.len(), &fine.triangles),
+        "decimation changed the topology"
+    );
+}
+
+fn vertices(n: usize) -> DecimateConfig {
+    DecimateConfig::with_target(Target::Vertices(n))
+}
+
+#[test]
+fn prolongation_reproduces_linear_functions_on_a_planar_grid() {
+    let fine = generators::grid(30, 20, 3.0, 2.0, 0.3, 7);
+    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(80)).unwrap();
+    assert!(d.report.target_reached, "{:?}", d.report);
+    assert_consistent(&fine, &d);
+    let f = |p: [f64; 3]| 2.0 * p[0] - 3.0 * p[1] + 0.5;
+    let coarse: Vec<f64> = d.positions.iter().map(|&p| f(p)).collect();
+    let lifted = apply(&d.prolongation, &coarse);
+    for (i, (&got, &p)) in lifted.iter().zip(&fine.positions).enumerate() {
+        // A planar fine vertex lies on a coarse triangle: barycentrics are exact up to rounding.
+        assert!((got - f(p)).abs() < 1e-9, "vertex {i}: {got} vs {}", f(p));
+    }
+    // The planar grid stays planar: collapses on a plane cost nothing and move nothing off it.
+    assert!(d.positions.iter().all(|p| p[2].abs() < 1e-12));
+    assert!(d.report.max_error_relative < 1e-12);
+}
+
+#[test]
+fn grid_keeps_its_single_boundary_loop_and_corners() {
+    let fine = generators::grid(25, 25, 1.0, 1.0, 0.2, 3);
+    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(40)).unwrap();
+    assert_consistent(&fine, &d);
+    let (_, genus, loops) = topology(d.positions.len(), &d.triangles);
+    assert_eq!((genus, loops), (vec![Some(0)], vec![1]));
+    // The boundary constraint planes pin the four corners (any motion off them costs).
+    let (lo, hi) = (0.0 - 1e-12, 1.0 + 1e-12);
+    for corner in [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]] {
+        assert!(
+            d.positions
+                .iter()
+                .any(|p| (p[0] - corner[0]).abs() < 1e-9 && (p[1] - corner[1]).abs() < 1e-9),
+            "corner {corner:?} lost"
+        );
+    }
+    assert!(
+        d.positions
+            .iter()
+            .all(|p| (lo..=hi).contains(&p[0]) && (lo..=hi).contains(&p[1]))
+    );
+}
+
+#[test]
+fn sphere_prolongation_lands_near_the_fine_surface() {
+    let fine = generators::icosphere(4);
+    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(400)).unwrap();
+    assert!(d.report.target_reached);
+    assert_eq!(d.report.n_vertices, 400);
+    assert_consistent(&fine, &d);
+    let diag = 2.0 * 3f64.sqrt();
+    let mut max_d = 0.0f64;
+    for k in 0..3 {
+        let xc: Vec<f64> = d.positions.iter().map(|p| p[k]).collect();
+        let lifted = apply(&d.prolongation, &xc);
+        for (i, p) in fine.positions.iter().enumerate() {
+            max_d = max_d.max((lifted[i] - p[k]).abs());
+        }
+    }
+    // The image of every fine vertex is its projection on the coarse surface; the report
+    // carries that distance, and on a unit sphere at 400 vertices (edges ≈ 0.19) the chord
+    // sag is about e²/8 ≈ 0.005 of the radius.
+    let reported = d.report.max_projection_distance_relative * diag;
+    assert!(max_d <= reported + 1e-12, "{max_d} > reported {reported}");
+    assert!(reported < 0.01, "projection distance {reported}");
+    // The quadric error is of the same order as the true distance (both a few 1e-3).
+    let err = d.report.max_error_relative * diag;
+    assert!(err > 0.0 && err < 0.02, "quadric error {err}");
+    // Coarse vertices stay near the sphere.
+    for p in &d.positions {
+        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        assert!((r - 1.0).abs() < 0.01, "coarse vertex at radius {r}");
+    }
+}
+
+#[test]
+fn torus_stays_genus_one() {
+    let fine = generators::torus(1.0, 0.35, 48, 20);
+    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(120)).unwrap();
+    assert!(d.report.target_reached);
+    assert_consistent(&fine, &d);
+    assert_eq!(topology(d.positions.len(), &d.triangles).1, vec![Some(1)]);
+    // Pushing further stops at a small torus, reported as not reached, still genus 1.
+    let tiny = decimate(&mesh_of(&fine), &fine.positions, &vertices(3)).unwrap();
+    assert!(!tiny.report.target_reached);
+    assert!(
+        tiny.report.n_vertices >= 7,
+        "a torus needs at least 7 vertices"
+    );
+    assert_consistent(&fine, &tiny);
+}
+
+#[test]
+fn tetrahedron_cannot_be_decimated() {
+    let fine = generators::tetrahedron();
+    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(1)).unwrap();
+    assert!(!d.report.target_reached);
+    assert_eq!(
+        (d.report.n_vertices, d.report.n_faces, d.report.collapses),
+        (4, 4, 0)
+    );
+    assert!(d.report.rejected_link > 0);
+    assert_eq!(d.positions, fine.positions);
+    assert_eq!(d.triangles, fine.triangles);
+    assert_consistent(&fine, &d);
+    // P is the identity.
+    for (i, row) in d.prolongation.outer_iterator().enumerate() {
+        assert_eq!(row.nnz(), 1);
+        assert_eq!(row.get(i), Some(&1.0));
+    }
+}
+
+#[test]
+fn cube_and_sphere_stop_at_a_tetrahedron() {
+    for fine in [generators::cube(), generators::icosphere(2)] {
+        let mut config = vertices(0);
+        config.min_triangle_quality = 0.0;
+        config.flip_threshold = -0.999;
+        let d = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap();
+        assert!(!d.report.target_reached);
+        assert_eq!((d.report.n_vertices, d.report.n_faces), (4, 4));
+        assert_consistent(&fine, &d);
+    }
+}
+
+#[test]
+fn two_components_both_survive() {
+    let a = generators::icosphere(3);
+    let b = generators::torus(1.0, 0.3, 30, 12);
+    let offset = a.positions.len() as u32;
+    let mut soup = a.clone();
+    soup.positions
+        .extend(b.positions.iter().map(|p| [p[0] + 5.0, p[1], p[2]]));
+    soup.triangles
+        .extend(b.triangles.iter().map(|t| t.map(|v| v + offset)));
+    let d = decimate(&mesh_of(&soup), &soup.positions, &vertices(150)).unwrap();
+    assert_consistent(&soup, &d);
+    let (n, genus, _) = topology(d.positions.len(), &d.triangles);
+    assert_eq!((n, genus), (2, vec![Some(0), Some(1)]));
+}
+
+#[test]
+fn decimation_is_deterministic_across_runs_and_thread_counts() {
+    let fine = generators::torus(1.0, 0.4, 40, 24);
+    let mesh = mesh_of(&fine);
+    let run = || decimate(&mesh, &fine.positions, &vertices(200)).unwrap();
+    let a = run();
+    let b = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(run);
+    let c = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build()
+        .unwrap()
+        .install(run);
+    for other in [&b, &c] {
+        assert_eq!(a.positions, other.positions);
+        assert_eq!(a.triangles, other.triangles);
+        assert_eq!(a.representative, other.representative);
+        assert_eq!(a.prolongation, other.prolongation);
+        assert_eq!(a.report, other.report);
+    }
+}
+
+#[test]
+fn levels_are_one_collapse_sequence() {
+    let fine = generators::icosphere(4);
+    let mesh = mesh_of(&fine);
+    let targets = [2000, 1200, 600, 300];
+    let levels =
+        decimate_levels(&mesh, &fine.positions, &targets, &DecimateConfig::default()).unwrap();
+    assert_eq!(levels.len(), targets.len());
+    for (d, &t) in levels.iter().zip(&targets) {
+        assert!(d.report.target_reached);
+        assert_eq!(d.report.n_vertices, t);
+        assert_consistent(&fine, d);
+    }
+    for w in levels.windows(2) {
+        assert!(w[1].report.collapses > w[0].report.collapses);
+    }
+    // The last level is exactly what a single run to the same target gives.
+    let single = decimate(&mesh, &fine.positions, &vertices(300)).unwrap();
+    assert_eq!(single.positions, levels[3].positions);
+    assert_eq!(single.triangles, levels[3].triangles);
+    assert_eq!(single.prolongation, levels[3].prolongation);
+    // Bad target lists are rejected.
+    for bad in [&[][..], &[300, 600][..], &[500, 500][..]] {
+        assert!(matches!(
+            decimate_levels(&mesh, &fine.positions, bad, &DecimateConfig::default()),
+            Err(DecimateError::InvalidInput(_))
+        ));
+    }
+}
+
+#[test]
+fn levels_above_the_input_size_are_the_input() {
+    let fine = generators::icosphere(1);
+    let levels = decimate_levels(
+        &mesh_of(&fine),
+        &fine.positions,
+        &[1000, 30],
+        &DecimateConfig::default(),
+    )
+    .unwrap();
+    assert_eq!(levels[0].positions, fine.positions);
+    assert_eq!(levels[0].report.collapses, 0);
+    assert_eq!(levels[1].report.n_vertices, 30);
+}
+
+#[test]
+fn error_target_bounds_the_reported_error() {
+    let fine = generators::icosphere(4);
+    let mesh = mesh_of(&fine);
+    let loose = decimate(
+        &mesh,
+        &fine.positions,
+        &DecimateConfig::with_target(Target::MaxError(2e-3)),
+    )
+    .unwrap();
+    let tight = decimate(
+        &mesh,
+        &fine.positions,
+        &DecimateConfig::with_target(Target::MaxError(5e-4)),
+    )
+    .unwrap();
+    for d in [&loose, &tight] {
+        assert!(d.report.target_reached);
+        assert_consistent(&fine, d);
+    }
+    assert!(loose.report.max_error_relative <= 2e-3);
+    assert!(tight.report.max_error_relative <= 5e-4);
+    assert!(loose.report.n_vertices < tight.report.n_vertices);
+    assert!(tight.report.n_vertices < fine.positions.len());
+}
+
+#[test]
+fn meshopt_backend_keeps_a_subset_of_the_vertices() {
+    let fine = generators::icosphere(4);
+    let mut config = vertices(500);
+    config.decimator = Decimator::Meshopt;
+    let d = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap();
+    assert_eq!(d.report.decimator, Decimator::Meshopt);
+    assert!(
+        d.report.n_vertices <= 600 && d.report.n_vertices >= 400,
+        "{:?}",
+        d.report
+    );
+    assert_consistent(&fine, &d);
+    // Survivors are input vertices, mapped exactly by P.
+    let mut survivors = 0;
+    for (i, p) in fine.positions.iter().enumerate() {
+        let r = d.representative[i] as usize;
+        if d.positions[r] == *p {
+            survivors += 1;
+            let row = d.prolongation.outer_view(i).unwrap();
+            assert_eq!((row.nnz(), row.get(r)), (1, Some(&1.0)));
+        }
+    }
+    assert_eq!(survivors, d.report.n_vertices);
+    assert!(d.report.max_error_relative > 0.0 && d.report.max_error_relative < 0.01);
+}
+
+#[test]
+fn meshopt_backend_locks_a_grid_border() {
+    let fine = generators::grid(20, 20, 1.0, 1.0, 0.2, 5);
+    let mut config = vertices(100);
+    config.decimator = Decimator::Meshopt;
+    let d = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap();
+    assert_consistent(&fine, &d);
+    let f = |p: [f64; 3]| p[0] - 0.25 * p[1];
+    let lifted = apply(
+        &d.prolongation,
+        &d.positions.iter().map(|&p| f(p)).collect::<Vec<_>>(),
+    );
+    for (got, &p) in lifted.iter().zip(&fine.positions) {
+        assert!((got - f(p)).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn public_prolongation_matches_the_decimation_and_the_representative_map_is_coarser() {
+    let fine = generators::icosphere(3);
+    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(100)).unwrap();
+    let p = prolongation(
+        &fine.positions,
+        &d.positions,
+        &d.triangles,
+        &d.representative,
+    );
+    assert_eq!(p, d.prolongation);
+    let r = representative_prolongation(&d.representative, d.positions.len());
+    assert_eq!(r.nnz(), fine.positions.len());
+    // Piecewise-constant transfer of the coordinates is farther from the fine positions than
+    // the barycentric one.
+    let err = |m: &CsMat<f64>| {
+        (0..3)
+            .map(|k| {
+                let lifted = apply(m, &d.positions.iter().map(|q| q[k]).collect::<Vec<_>>());
+                lifted
+                    .iter()
+                    .zip(&fine.positions)
+                    .map(|(a, q)| (a - q[k]).powi(2))
+                    .sum::<f64>()
+            })
+            .sum::<f64>()
+    };
+    assert!(err(&p) < 0.25 * err(&r), "{} vs {}", err(&p), err(&r));
+}
+
+#[test]
+fn bad_input_is_reported() {
+    let cfg = DecimateConfig::default();
+    assert!(matches!(
+        decimate_triangles(&[], &[], &cfg),
+        Err(DecimateError::EmptyMesh { .. })
+    ));
+    let fine = generators::tetrahedron();
+    let mut t = fine.triangles.clone();
+    t[0].swap(1, 2);
+    assert!(matches!(
+        decimate_triangles(&t, &fine.positions, &cfg),
+        Err(DecimateError::NonManifoldEdge { .. })
+    ));
+    let mut p = fine.positions.clone();
+    p[2][1] = f64::NAN;
+    assert!(matches!(
+        decimate_triangles(&fine.triangles, &p, &cfg),
+        Err(DecimateError::NonFinitePosition { .. })
+    ));
+    let mut bad = cfg.clone();
+    bad.min_triangle_quality = 1.5;
+    assert!(matches!(
+        decimate_triangles(&fine.triangles, &fine.positions, &bad),
+        Err(DecimateError::InvalidInput(_))
+    ));
+    let mesh = mesh_of(&fine);
+    assert!(matches!(
+        decimate(&mesh, &fine.positions[..3], &cfg),
+        Err(DecimateError::InvalidInput(_))
+    ));
+}
+
+#[test]
+fn psb_dev_meshes_decimate_to_2000_with_their_topology() {
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/psb_dev/off"
+    ));
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        eprintln!("skipping: PSB dev meshes not found at {}", dir.display());
+        return;
+    };
+    let mut paths: Vec<_> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+    paths.retain(|p| p.extension().is_some_and(|x| x == "off"));
+    paths.sort();
+    for path in &paths {
+        let soup = imseg_halfedge::io::read_path(path).expect("PSB OFF reads");
+        let fine = clean(&soup, &CleanConfig::default())
+            .expect("PSB mesh cleans")
+            .soup;
+        let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(2000)).unwrap();
+        if fine.positions.len() > 2000 {
+            assert!(
+                d.report.target_reached,
+                "{}: {:?}",
+                path.display(),
+                d.report
+            );
+            assert_eq!(d.report.n_vertices, 2000);
+        }
+        assert_consistent(&fine, &d);
+        assert!(
+            d.report.max_projection_distance_relative < 0.02,
+            "{}: {:?}",
+            path.display(),
+            d.report
+        );
+    }
+}
