@@ -192,7 +192,13 @@ pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshE
 
     // Working vertex ids: input ids, then copies appended; `work_origin` maps back.
     let mut work_origin: Vec<u32> = (0..n_in as u32).collect();
-    make_manifold(&mut faces, &origin, &mut work_origin, config.non_manifold, &mut report)?;
+    make_manifold(
+        &mut faces,
+        &origin,
+        &mut work_origin,
+        config.non_manifold,
+        &mut report,
+    )?;
     if config.orient {
         orient(&mut faces, &origin, &mut report)?;
     }
@@ -288,7 +294,8 @@ fn weld_exact(positions: &[[f64; 3]], referenced: &[bool]) -> Vec<u32> {
     while i < order.len() {
         let first = order[i];
         let mut j = i + 1;
-        while j < order.len() && cmp(&positions[order[j] as usize], &positions[first as usize]).is_eq()
+        while j < order.len()
+            && cmp(&positions[order[j] as usize], &positions[first as usize]).is_eq()
         {
             rep[order[j] as usize] = first;
             j += 1;
@@ -461,7 +468,10 @@ impl Corners {
 
 /// The corner id of vertex `v` in face `f`.
 fn corner_of(faces: &[[u32; 3]], f: usize, v: u32) -> u32 {
-    let i = faces[f].iter().position(|&x| x == v).expect("vertex of face");
+    let i = faces[f]
+        .iter()
+        .position(|&x| x == v)
+        .expect("vertex of face");
     (3 * f + i) as u32
 }
 
@@ -670,7 +680,12 @@ mod tests {
 
     #[test]
     fn weld_picks_lowest_index_and_merges_signed_zero() {
-        let p = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [-0.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [-0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+        ];
         let rep = weld_exact(&p, &[true, true, true, true]);
         assert_eq!(rep, vec![0, 1, 0, 1]);
         let rep = weld_exact(&p, &[true, true, false, true]);
@@ -682,7 +697,10 @@ mod tests {
         // Edge (0, 1) in faces 0 (0->1), 1 (0->1), 2 (1->0).
         let faces = [[0, 1, 2], [0, 1, 3], [1, 0, 4]];
         let sides = edge_sides(&faces);
-        let g = edge_groups(&sides).into_iter().find(|g| g.len() == 3).unwrap();
+        let g = edge_groups(&sides)
+            .into_iter()
+            .find(|g| g.len() == 3)
+            .unwrap();
         assert_eq!(glued_pair(&faces, &sides[g]), (0, 6));
     }
 

@@ -14,7 +14,9 @@ use std::fmt;
 #[non_exhaustive]
 pub enum MeshError {
     /// A face refers to a vertex index `>= n_vertices`.
-    #[error("vertex index {index} out of range in face {face} (the mesh has {n_vertices} vertices)")]
+    #[error(
+        "vertex index {index} out of range in face {face} (the mesh has {n_vertices} vertices)"
+    )]
     IndexOutOfRange {
         /// The face holding the bad index.
         face: FaceId,
@@ -125,7 +127,10 @@ mod tests {
             f0: FaceId(0),
             f1: FaceId(1),
         };
-        assert_eq!(e.to_string(), "faces f0 and f1 have inconsistent orientation");
+        assert_eq!(
+            e.to_string(),
+            "faces f0 and f1 have inconsistent orientation"
+        );
         let e = MeshError::IndexOutOfRange {
             face: FaceId(17),
             index: 9001,

@@ -79,7 +79,10 @@ fn normalized(p: &[f64; 3]) -> [f64; 3] {
 /// If `n_major < 3` or `n_minor < 3` (the surface would not be a simplicial torus).
 #[must_use]
 pub fn torus(major_radius: f64, minor_radius: f64, n_major: usize, n_minor: usize) -> TriangleSoup {
-    assert!(n_major >= 3 && n_minor >= 3, "torus needs n_major, n_minor >= 3");
+    assert!(
+        n_major >= 3 && n_minor >= 3,
+        "torus needs n_major, n_minor >= 3"
+    );
     let mut positions = Vec::with_capacity(n_major * n_minor);
     for i in 0..n_major {
         let u = 2.0 * PI * i as f64 / n_major as f64;
@@ -115,7 +118,10 @@ pub fn torus(major_radius: f64, minor_radius: f64, n_major: usize, n_minor: usiz
 /// If `nx` or `ny` is zero.
 #[must_use]
 pub fn grid(nx: usize, ny: usize, width: f64, height: f64, jitter: f64, seed: u64) -> TriangleSoup {
-    assert!(nx > 0 && ny > 0, "grid needs at least one cell in each direction");
+    assert!(
+        nx > 0 && ny > 0,
+        "grid needs at least one cell in each direction"
+    );
     let (dx, dy) = (width / nx as f64, height / ny as f64);
     let mut rng = SplitMix64(seed);
     let mut positions = Vec::with_capacity((nx + 1) * (ny + 1));
@@ -298,9 +304,7 @@ pub fn subdivide(soup: &TriangleSoup, scheme: Subdivision) -> TriangleSoup {
         let new = match (scheme, e - s) {
             (Subdivision::Loop, 2) => {
                 let (c, d) = (sides[s].2 as usize, sides[s + 1].2 as usize);
-                std::array::from_fn(|k| {
-                    0.375 * (p[a][k] + p[b][k]) + 0.125 * (p[c][k] + p[d][k])
-                })
+                std::array::from_fn(|k| 0.375 * (p[a][k] + p[b][k]) + 0.125 * (p[c][k] + p[d][k]))
             }
             _ => mid,
         };

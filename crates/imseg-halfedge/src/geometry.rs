@@ -82,7 +82,10 @@ pub fn face_normal(positions: &[[f64; 3]], triangle: &[u32; 3]) -> [f64; 3] {
 /// Unit normal of every triangle (see [`face_normal`]), `#F` entries.
 #[must_use]
 pub fn face_normals(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f64; 3]> {
-    triangles.iter().map(|t| face_normal(positions, t)).collect()
+    triangles
+        .iter()
+        .map(|t| face_normal(positions, t))
+        .collect()
 }
 
 /// Total area of the triangles, summed in face order.

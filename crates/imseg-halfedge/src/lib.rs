@@ -23,8 +23,8 @@ pub mod io;
 pub mod mesh;
 mod soup;
 
-pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
-pub use soup::TriangleSoup;
 pub use clean::{CleanConfig, CleanReport, Cleaned, NonManifoldPolicy, clean};
 pub use error::MeshError;
+pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
 pub use mesh::{Components, HalfedgeMesh, OutgoingHalfedges};
+pub use soup::TriangleSoup;

@@ -120,7 +120,11 @@ impl HalfedgeMesh {
         for (f, t) in triangles.iter().enumerate() {
             for i in 0..3 {
                 let (a, b) = (t[i], t[(i + 1) % 3]);
-                sides.push((a.min(b), a.max(b), u32::try_from(3 * f + i).expect("too many faces")));
+                sides.push((
+                    a.min(b),
+                    a.max(b),
+                    u32::try_from(3 * f + i).expect("too many faces"),
+                ));
             }
         }
         sides.sort_unstable();
@@ -129,7 +133,9 @@ impl HalfedgeMesh {
         let mut start = 0;
         while start < sides.len() {
             let mut end = start + 1;
-            while end < sides.len() && sides[end].0 == sides[start].0 && sides[end].1 == sides[start].1
+            while end < sides.len()
+                && sides[end].0 == sides[start].0
+                && sides[end].1 == sides[start].1
             {
                 end += 1;
             }
@@ -560,7 +566,7 @@ impl HalfedgeMesh {
             .zip(&b)
             .map(|(&chi, &b)| {
                 let twice = 2 - b as i64 - chi;
-                (twice >= 0 && twice % 2 == 0).then(|| (twice / 2) as u32)
+                (twice >= 0 && twice % 2 == 0).then_some((twice / 2) as u32)
             })
             .collect()
     }
@@ -604,7 +610,10 @@ impl HalfedgeMesh {
                 return bad(format!("next and prev are not inverse at {hid}"));
             }
             if self.tail(self.next(hid)) != self.tip(hid) {
-                return bad(format!("{} does not start where {hid} ends", self.next(hid)));
+                return bad(format!(
+                    "{} does not start where {hid} ends",
+                    self.next(hid)
+                ));
             }
             if self.is_boundary_halfedge(hid) {
                 if !self.is_boundary_halfedge(self.next(hid)) {
@@ -623,10 +632,7 @@ impl HalfedgeMesh {
             .collect();
         keys.sort_unstable();
         if let Some(w) = keys.windows(2).find(|w| w[0] == w[1]) {
-            return bad(format!(
-                "two edges join v{} and v{}",
-                w[0].0, w[0].1
-            ));
+            return bad(format!("two edges join v{} and v{}", w[0].0, w[0].1));
         }
         for f in 0..nf {
             let fid = FaceId::new(f);
@@ -643,7 +649,9 @@ impl HalfedgeMesh {
                 h = self.next(h);
             }
             if h != h0 {
-                return bad(format!("the cycle of {fid} does not close after 3 halfedges"));
+                return bad(format!(
+                    "the cycle of {fid} does not close after 3 halfedges"
+                ));
             }
         }
         let mut n_out = vec![0usize; nv];
@@ -762,7 +770,10 @@ mod tests {
     fn broken_invariants_are_found() {
         let mut m = square();
         m.next.swap(0, 1);
-        assert!(matches!(m.validate(), Err(MeshError::InvalidConnectivity(_))));
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::InvalidConnectivity(_))
+        ));
         let mut m = square();
         m.vertex_he[0] = m.vertex_he[1];
         assert!(m.validate().is_err());
