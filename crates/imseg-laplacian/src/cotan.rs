@@ -6,7 +6,7 @@
 
 use sprs::CsMat;
 
-use crate::geometry::{MeshGeometry, mesh_geometry, validate_input};
+use crate::geometry::{FaceGeometry, MeshGeometry, mesh_geometry, validate_input};
 use crate::pattern::{Pattern, mesh_pattern};
 use crate::{LaplacianConfig, LaplacianError, LaplacianReport};
 
@@ -48,22 +48,30 @@ pub fn cotan_laplacian_with(
 ) -> Result<(CsMat<f64>, LaplacianReport), LaplacianError> {
     validate_input(positions, triangles)?;
     let MeshGeometry { faces, mut report } = mesh_geometry(positions, triangles, config);
-    let pattern = mesh_pattern(positions.len(), triangles);
-    let data = scatter(&pattern, triangles, &faces);
-    report.n_negative_weights = count_negative_weights(&pattern, &data);
+    let (l, n_negative) = assemble(positions.len(), triangles, &faces);
+    report.n_negative_weights = n_negative;
+    Ok((l, report))
+}
+
+/// Builds the pattern and scatters the weights of already evaluated faces; returns `L` and its
+/// number of negative-weight edges.
+pub(crate) fn assemble(
+    n_vertices: usize,
+    triangles: &[[u32; 3]],
+    faces: &[FaceGeometry],
+) -> (CsMat<f64>, usize) {
+    let pattern = mesh_pattern(n_vertices, triangles);
+    let data = scatter(&pattern, triangles, faces);
+    let n_negative = count_negative_weights(&pattern, &data);
     let Pattern {
         n, indptr, indices, ..
     } = pattern;
-    Ok((CsMat::new((n, n), indptr, indices, data), report))
+    (CsMat::new((n, n), indptr, indices, data), n_negative)
 }
 
 /// Sums the half-cotangent weights into the pattern, in face order, then sets each diagonal to
 /// minus its row's off-diagonal sum (so row sums vanish up to one rounding per row).
-fn scatter(
-    pattern: &Pattern,
-    triangles: &[[u32; 3]],
-    faces: &[crate::geometry::FaceGeometry],
-) -> Vec<f64> {
+fn scatter(pattern: &Pattern, triangles: &[[u32; 3]], faces: &[FaceGeometry]) -> Vec<f64> {
     let mut data = vec![0.0; pattern.indices.len()];
     for (t, g) in triangles.iter().zip(faces) {
         for k in 0..3 {

@@ -3,7 +3,8 @@
 //! operator.
 //!
 //! Every function takes libigl's `(V, F)`: `positions: &[[f64; 3]]` (`#V` rows) and
-//! `triangles: &[[u32; 3]]` (`#F` rows of 0-based indices). No mesh type is required.
+//! `triangles: &[[u32; 3]]` (`#F` rows of 0-based indices). No mesh type is required; for an
+//! `imseg_halfedge::HalfedgeMesh`, [`mesh_operators`] builds `L` and `M` in one pass.
 //!
 //! # Conventions
 //!
@@ -64,6 +65,7 @@ mod cotan;
 mod error;
 mod geometry;
 mod mass;
+mod operators;
 mod paper;
 mod pattern;
 mod validate;
@@ -73,5 +75,6 @@ pub use config::{LaplacianConfig, LaplacianReport, PARALLEL_MIN_FACES};
 pub use cotan::{cotan_laplacian, cotan_laplacian_with};
 pub use error::LaplacianError;
 pub use mass::{MassKind, diagonal_csr, mass_matrix, mass_matrix_csr, mass_matrix_with};
+pub use operators::{Operators, mesh_operators, operators};
 pub use paper::paper_operator;
 pub use validate::{max_asymmetry, max_row_sum};

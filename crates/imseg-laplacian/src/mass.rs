@@ -60,19 +60,30 @@ pub fn mass_matrix_with(
 ) -> Result<(Vec<f64>, LaplacianReport), LaplacianError> {
     validate_input(positions, triangles)?;
     let geometry = mesh_geometry(positions, triangles, config);
-    let mut mass = vec![0.0; positions.len()];
-    for (t, g) in triangles.iter().zip(&geometry.faces) {
+    let mass = lump(positions.len(), triangles, &geometry.faces, kind)?;
+    Ok((mass, geometry.report))
+}
+
+/// Sums the corner areas of already evaluated faces; fails on the first zero-mass vertex.
+pub(crate) fn lump(
+    n_vertices: usize,
+    triangles: &[[u32; 3]],
+    faces: &[FaceGeometry],
+    kind: MassKind,
+) -> Result<Vec<f64>, LaplacianError> {
+    let mut mass = vec![0.0; n_vertices];
+    for (t, g) in triangles.iter().zip(faces) {
         let share = corner_areas(g, kind);
         for k in 0..3 {
             mass[t[k] as usize] += share[k];
         }
     }
-    if let Some(v) = mass.iter().position(|&m| m <= 0.0) {
-        return Err(LaplacianError::ZeroMass {
+    match mass.iter().position(|&m| m <= 0.0) {
+        Some(v) => Err(LaplacianError::ZeroMass {
             vertex: VertexId::new(v),
-        });
+        }),
+        None => Ok(mass),
     }
-    Ok((mass, geometry.report))
 }
 
 /// [`mass_matrix`] as a `#V` by `#V` diagonal CSR matrix.

@@ -3,14 +3,14 @@
 
 mod meshes;
 
-use imseg_halfedge::{FaceId, VertexId};
+use imseg_halfedge::{FaceId, HalfedgeMesh, VertexId};
 use imseg_laplacian::{
     LaplacianConfig, LaplacianError, MassKind, combinatorial_laplacian, cotan_laplacian,
     cotan_laplacian_with, mass_matrix, mass_matrix_csr, mass_matrix_with, max_asymmetry,
-    max_row_sum, paper_operator,
+    max_row_sum, mesh_operators, operators, paper_operator,
 };
 use meshes::{
-    Mesh, SplitMix, grid, icosphere, n_edges, octahedron, perturb, surface_area, tetrahedron,
+    Mesh, SplitMix, grid, icosphere, n_edges, octahedron, perturb, surface_area, tetrahedron, torus,
 };
 use sprs::CsMat;
 
@@ -52,8 +52,9 @@ fn corpus() -> Vec<(&'static str, Mesh)> {
         ("octahedron", octahedron()),
         ("icosphere2", icosphere(2)),
         ("bumpy icosphere3", bumpy),
+        ("torus", torus(1.0, 0.3, 16, 9)),
         ("grid", grid(7, 5, 2.0, 1.0, 0.0, 0)),
-        ("jittered grid", grid(12, 9, 3.0, 2.0, 0.35, 11)),
+        ("jittered grid", grid(12, 9, 3.0, 2.0, 0.24, 11)),
     ]
 }
 
@@ -91,7 +92,9 @@ fn nnz_is_vertices_plus_twice_edges() {
         let l = cotan_laplacian(&p, &t).unwrap();
         let e = n_edges(&t);
         assert_eq!(l.nnz(), p.len() + 2 * e, "{name}");
-        if !name.contains("grid") {
+        let mesh = HalfedgeMesh::from_triangles(p.len(), &t).unwrap();
+        assert_eq!(mesh.n_edges(), e, "{name}");
+        if mesh.is_closed() {
             // Closed triangle meshes: 2E = 3F.
             assert_eq!(2 * e, 3 * t.len(), "{name}");
         }
@@ -265,7 +268,7 @@ fn dirichlet_energy_of_linear_functions_is_area() {
     // For piecewise-linear f, ∫_T |∇f|² = ½ Σ_k cot θ_k (f_i − f_j)² (edge ij opposite k),
     // so ∫|∇f|² = Σ_edges (cot α + cot β)/2 (f_i − f_j)² = fᵀLf with our L (no ½). A linear
     // f = a·x + b·y on a flat mesh is reproduced exactly, so fᵀLf = (a² + b²)·area.
-    let (p, t) = grid(10, 8, 3.0, 2.0, 0.4, 5);
+    let (p, t) = grid(10, 8, 3.0, 2.0, 0.24, 5);
     let l = cotan_laplacian(&p, &t).unwrap();
     let area = surface_area(&(p.clone(), t.clone()));
     let fx: Vec<f64> = p.iter().map(|q| q[0]).collect();
@@ -428,7 +431,7 @@ fn dense_reference(p: &[[f64; 3]], t: &[[u32; 3]]) -> Vec<Vec<f64>> {
 fn matches_naive_dense_assembly() {
     let mut sphere = icosphere(2);
     perturb(&mut sphere, 0.04, 21);
-    for (name, (p, t)) in [("sphere", sphere), ("grid", grid(6, 6, 1.0, 1.5, 0.4, 4))] {
+    for (name, (p, t)) in [("sphere", sphere), ("grid", grid(6, 6, 1.0, 1.5, 0.24, 4))] {
         let l = cotan_laplacian(&p, &t).unwrap();
         let r = dense_reference(&p, &t);
         let scale = max_abs_diag(&l);
@@ -494,5 +497,63 @@ fn bad_input_gives_named_errors() {
         LaplacianError::ZeroMass {
             vertex: VertexId::new(4)
         }
+    );
+}
+
+#[test]
+fn operators_match_the_separate_constructions() {
+    let mut mesh = icosphere(3);
+    perturb(&mut mesh, 0.03, 17);
+    let config = LaplacianConfig::default();
+    let he = HalfedgeMesh::from_triangles(mesh.0.len(), &mesh.1).unwrap();
+    let ops = mesh_operators(&he, &mesh.0, MassKind::Voronoi, &config).unwrap();
+    let (l, report) = cotan_laplacian_with(&mesh.0, &mesh.1, &config).unwrap();
+    let (m, _) = mass_matrix_with(&mesh.0, &mesh.1, MassKind::Voronoi, &config).unwrap();
+    assert_eq!(ops.stiffness, l);
+    assert_eq!(ops.mass, m);
+    assert_eq!(ops.report, report);
+    assert_eq!(
+        mesh_operators(&he, &mesh.0[1..], MassKind::Voronoi, &config).unwrap_err(),
+        LaplacianError::VertexCountMismatch {
+            mesh: mesh.0.len(),
+            positions: mesh.0.len() - 1
+        }
+    );
+    let (p, t) = tetrahedron();
+    let ops = operators(&p, &t, MassKind::Barycentric, &config).unwrap();
+    assert!((ops.mass.iter().sum::<f64>() - 8.0 * 3f64.sqrt()).abs() < 1e-12);
+}
+
+#[test]
+fn coordinate_energy_is_twice_the_area() {
+    // The tangential gradients of x, y, z form the projection onto each triangle's plane, whose
+    // trace is 2: Σ_d ∫|∇x_d|² = 2·area exactly, on any mesh, closed or not.
+    for (name, mesh) in corpus() {
+        let l = cotan_laplacian(&mesh.0, &mesh.1).unwrap();
+        let energy: f64 = (0..3)
+            .map(|d| quad_form(&l, &mesh.0.iter().map(|q| q[d]).collect::<Vec<_>>()))
+            .sum();
+        assert_close(energy, 2.0 * surface_area(&mesh), 0.0, 1e-11, name);
+    }
+}
+
+#[test]
+fn sphere_harmonic_rayleigh_quotient_converges_at_second_order() {
+    // f = xy is an l = 2 spherical harmonic: ∫|∇f|² / ∫f² = l(l+1) = 6 on the unit sphere.
+    // The discrete quotient converges at O(h²): about 4x closer per subdivision level.
+    let error = |level| {
+        let (p, t) = icosphere(level);
+        let l = cotan_laplacian(&p, &t).unwrap();
+        let m = mass_matrix(&p, &t, MassKind::Voronoi).unwrap();
+        let f: Vec<f64> = p.iter().map(|q| q[0] * q[1]).collect();
+        let den: f64 = f.iter().zip(&m).map(|(a, w)| a * a * w).sum();
+        (quad_form(&l, &f) / den - 6.0).abs()
+    };
+    let (e3, e4) = (error(3), error(4));
+    assert!(e4 < 0.02 * 6.0, "level 4 error {e4}");
+    assert!(
+        e3 / e4 > 3.0 && e3 / e4 < 5.0,
+        "error ratio {} ({e3}, {e4})",
+        e3 / e4
     );
 }
