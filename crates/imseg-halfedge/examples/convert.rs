@@ -11,7 +11,14 @@ use std::time::Instant;
 
 use imseg_halfedge::io::{read_path, write_path};
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args_os().skip(1).map(PathBuf::from);
     let input = args.next().ok_or("usage: convert IN [OUT]")?;
     let start = Instant::now();
