@@ -46,7 +46,9 @@ pub enum GapRule {
     Absolute,
     /// The relative gap (λ_k − λ_{k−1}) / λ_k, scale-free in [0, 1] (the Python peer's default,
     /// used there with k ≥ 3; pass `k_range = (3, _)` to reproduce it). For a linearly growing
-    /// spectrum it decays like 1/k, so it favours small k.
+    /// spectrum it decays like 1/k, so it favours small k; at k = c (the number of zero
+    /// eigenvalues) it is always exactly 1, its maximum, so that k always ranks first when in
+    /// range.
     Relative,
     /// The gap divided by the local mean spacing of the band around it:
     /// `(λ_k − λ_{k−1}) / mean{ λ_j − λ_{j−1} : j ∈ [k−w, k+w], j ≠ k, j ≥ c }` with

@@ -578,9 +578,22 @@ impl Contingency {
             best_row[c.0] = best_row[c.0].max(x);
             best_col[c.1] = best_col[c.1].max(x);
         }
-        // Rm: each true segment j keeps its best predicted overlap; Rf symmetric.
-        let rm = (total - best_col.iter().sum::<f64>()) / total;
-        let rf = (total - best_row.iter().sum::<f64>()) / total;
+        // Rm: each true segment j keeps its best predicted overlap; Rf symmetric. Summing the
+        // per-segment differences (not total − Σ best) keeps a refinement exactly at 0.
+        let rm: f64 = self
+            .cols
+            .iter()
+            .zip(&best_col)
+            .map(|(&c, b)| Self::pick(w, c) - b)
+            .sum::<f64>()
+            / total;
+        let rf: f64 = self
+            .rows
+            .iter()
+            .zip(&best_row)
+            .map(|(&r, b)| Self::pick(w, r) - b)
+            .sum::<f64>()
+            / total;
         (rm.clamp(0.0, 1.0), rf.clamp(0.0, 1.0))
     }
 
