@@ -12,7 +12,8 @@
 //!    its own copy of the vertex. Or, with [`NonManifoldPolicy::Reject`], report the first one
 //!    as a named error.
 //! 6. **Orient** each connected component consistently, flipping the minority of faces; a
-//!    non-orientable component (Möbius strip) is an error.
+//!    non-orientable component (Möbius strip) is an error. Closed components with negative
+//!    signed volume (inside-out scans) are then reversed as a whole, so normals point out.
 //! 7. **Drop unreferenced vertices** and renumber, keeping maps in both directions.
 //!
 //! Everything is deterministic: ties are broken by input face and vertex order, never by hash
@@ -65,6 +66,10 @@ pub struct CleanConfig {
     /// `false`, inconsistent faces are left alone and
     /// [`crate::HalfedgeMesh::from_triangles`] will reject them.
     pub orient: bool,
+    /// With `orient`, also reverse every closed component whose signed volume is negative, so
+    /// that normals point outwards (as in inside-out scans). Default `true`. Open components
+    /// have no inside and keep the majority orientation.
+    pub outward: bool,
 }
 
 impl Default for CleanConfig {
@@ -76,6 +81,7 @@ impl Default for CleanConfig {
             drop_duplicates: true,
             non_manifold: NonManifoldPolicy::Split,
             orient: true,
+            outward: true,
         }
     }
 }
@@ -112,8 +118,12 @@ pub struct CleanReport {
     pub non_manifold_vertices_split: usize,
     /// Vertex copies created by all splitting (edge cuts and bow-ties).
     pub vertices_added: usize,
-    /// Faces whose orientation was reversed (corners 1 and 2 swapped).
+    /// Faces whose orientation was reversed (corners 1 and 2 swapped), including those of
+    /// reversed components.
     pub faces_flipped: usize,
+    /// Closed components that were inside out (negative signed volume) and were reversed as a
+    /// whole (with `outward`).
+    pub components_reversed: usize,
     /// Input vertex of each clean vertex, `#V_clean` entries. Copies made by splitting map to
     /// the same input vertex as the original; welded vertices map to the lowest index of the
     /// group.
@@ -200,7 +210,8 @@ pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshE
         &mut report,
     )?;
     if config.orient {
-        orient(&mut faces, &origin, &mut report)?;
+        let position = |w: u32| soup.positions[work_origin[w as usize] as usize];
+        orient(&mut faces, &origin, config.outward, position, &mut report)?;
     }
 
     // Renumber the referenced working vertices in increasing working order.
@@ -595,10 +606,13 @@ fn split_fans(faces: &mut [[u32; 3]], uf: &mut Corners, work_origin: &mut Vec<u3
     }
 }
 
-/// Stage 6: flips the minority orientation of each face-connected component.
+/// Stage 6: flips the minority orientation of each face-connected component, then (with
+/// `outward`) reverses closed components of negative signed volume.
 fn orient(
     faces: &mut [[u32; 3]],
     origin: &[u32],
+    outward: bool,
+    position: impl Fn(u32) -> [f64; 3],
     report: &mut CleanReport,
 ) -> Result<(), MeshError> {
     let n = faces.len();
@@ -663,6 +677,16 @@ fn orient(
         for &f in &members {
             flip[f] = parity[f] == flip_parity;
         }
+        // Closed means every side is glued: three neighbours per face.
+        let closed = members
+            .iter()
+            .all(|&f| adj_start[f + 1] - adj_start[f] == 3);
+        if outward && closed && signed_volume(faces, &members, &flip, &position) < 0.0 {
+            for &f in &members {
+                flip[f] = !flip[f];
+            }
+            report.components_reversed += 1;
+        }
         component += 1;
     }
     for (t, &fl) in faces.iter_mut().zip(&flip) {
@@ -672,6 +696,28 @@ fn orient(
         }
     }
     Ok(())
+}
+
+/// Six times the signed volume enclosed by `members` (with `flip` applied), measured from the
+/// first vertex of the first member to limit cancellation far from the origin.
+fn signed_volume(
+    faces: &[[u32; 3]],
+    members: &[usize],
+    flip: &[bool],
+    position: &impl Fn(u32) -> [f64; 3],
+) -> f64 {
+    use crate::geometry::{cross, dot, sub};
+    let origin = position(faces[members[0]][0]);
+    let mut six_v = 0.0;
+    for &f in members {
+        let mut t = faces[f];
+        if flip[f] {
+            t.swap(1, 2);
+        }
+        let [a, b, c] = t.map(|v| sub(&origin, &position(v)));
+        six_v += dot(&a, &cross(&b, &c));
+    }
+    six_v
 }
 
 #[cfg(test)]

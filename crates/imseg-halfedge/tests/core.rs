@@ -704,3 +704,38 @@ fn generated_meshes_pass_the_clean_checks() {
         check_cleaned(&soup, &CleanConfig::default()).unwrap();
     }
 }
+
+#[test]
+fn inside_out_closed_components_are_reversed() {
+    let mut soup = torus(2.0, 0.5, 12, 8);
+    for t in &mut soup.triangles {
+        t.swap(0, 1);
+    }
+    // Move it far from the origin: the signed volume must not depend on placement.
+    for p in &mut soup.positions {
+        p[0] += 1e4;
+    }
+    let cleaned = clean(&soup, &CleanConfig::default()).unwrap();
+    assert_eq!(cleaned.report.components_reversed, 1);
+    assert_eq!(cleaned.report.faces_flipped, soup.n_faces());
+    assert_outward(&cleaned.soup, |c| {
+        let (x, y) = (c[0] - 1e4, c[1]);
+        let rho = (x * x + y * y).sqrt();
+        [1e4 + 2.0 * x / rho, 2.0 * y / rho, 0.0]
+    });
+    let mut keep = CleanConfig::default();
+    keep.outward = false;
+    let kept = clean(&soup, &keep).unwrap();
+    assert!(kept.report.is_clean());
+    // An open grid facing -z is left alone: it has no inside.
+    let mut g = grid(2, 2, 1.0, 1.0, 0.0, 0);
+    for t in &mut g.triangles {
+        t.swap(1, 2);
+    }
+    assert!(
+        clean(&g, &CleanConfig::default())
+            .unwrap()
+            .report
+            .is_clean()
+    );
+}
