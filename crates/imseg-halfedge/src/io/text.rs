@@ -144,15 +144,41 @@ pub(crate) fn parse_f64(token: &[u8], line: usize, what: &str) -> Result<f64, Re
         })
 }
 
-/// Parses an integer token.
+/// Parses an integer token (optional sign, ASCII digits); index parsing dominates OFF and PLY
+/// reading, hence the byte loop instead of `str::parse`.
 pub(crate) fn parse_i64(token: &[u8], line: usize, what: &str) -> Result<i64, ReadError> {
-    std::str::from_utf8(token)
-        .ok()
-        .and_then(|s| s.parse::<i64>().ok())
-        .ok_or_else(|| ReadError::Syntax {
+    let (negative, digits) = match token {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, token),
+    };
+    let mut value: i64 = 0;
+    let mut ok = !digits.is_empty();
+    for &d in digits {
+        if !d.is_ascii_digit() {
+            ok = false;
+            break;
+        }
+        // Accumulate negatively so that i64::MIN parses too.
+        match value
+            .checked_mul(10)
+            .and_then(|v| v.checked_sub(i64::from(d - b'0')))
+        {
+            Some(v) => value = v,
+            None => {
+                ok = false;
+                break;
+            }
+        }
+    }
+    let value = if negative { Some(value) } else { value.checked_neg() };
+    match value {
+        Some(v) if ok => Ok(v),
+        _ => Err(ReadError::Syntax {
             line,
             message: format!("expected an integer for {what}, found {:?}", show(token)),
-        })
+        }),
+    }
 }
 
 /// Parses a non-negative count token.
@@ -196,6 +222,16 @@ mod tests {
         let t: Vec<&[u8]> = Tokens::new(b" a\tbb  c ").collect();
         assert_eq!(t, vec![&b"a"[..], b"bb", b"c"]);
         assert_eq!(Tokens::new(b"   ").next(), None);
+    }
+
+    #[test]
+    fn integers_parse_like_str_parse() {
+        for t in ["0", "-0", "+7", "-12", "9223372036854775807", "-9223372036854775808"] {
+            assert_eq!(parse_i64(t.as_bytes(), 1, "x").unwrap(), t.parse::<i64>().unwrap());
+        }
+        for t in ["", "-", "+", "1.5", "1e3", "9223372036854775808", "--1", "0x10", "１"] {
+            assert!(parse_i64(t.as_bytes(), 1, "x").is_err(), "{t}");
+        }
     }
 
     #[test]
