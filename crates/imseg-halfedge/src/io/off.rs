@@ -190,20 +190,21 @@ fn check_counts(n_vertices: u64, n_faces: u64, remaining: Option<u64>) -> Result
         }
     }
     if let Some(remaining) = remaining {
+        // The last line may lack its newline, hence the one spare byte.
+        let available = remaining + 1;
         let vertex_bytes = n_vertices * MIN_VERTEX_BYTES;
-        if vertex_bytes > remaining {
+        if vertex_bytes > available {
             return Err(ReadError::CountTooLarge {
                 what: "vertices".into(),
                 count: n_vertices,
-                max: remaining / MIN_VERTEX_BYTES,
+                max: available / MIN_VERTEX_BYTES,
             });
         }
-        // The last line may lack its newline, hence the one spare byte.
-        if n_faces * MIN_FACE_BYTES > remaining - vertex_bytes + 1 {
+        if n_faces * MIN_FACE_BYTES > available - vertex_bytes {
             return Err(ReadError::CountTooLarge {
                 what: "faces".into(),
                 count: n_faces,
-                max: (remaining - vertex_bytes + 1) / MIN_FACE_BYTES,
+                max: (available - vertex_bytes) / MIN_FACE_BYTES,
             });
         }
     }
