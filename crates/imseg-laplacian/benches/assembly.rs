@@ -97,18 +97,26 @@ fn bench(name: &str, soup: &TriangleSoup, runs: usize) {
 }
 
 fn main() {
+    // `cargo bench -p imseg-laplacian -- grid` runs only the meshes whose name contains "grid".
+    let filter: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
     println!(
         "| mesh | #V | nnz | ours serial s | ours rayon s | sprs TriMat s | TriMat / best ours | Voronoi mass s | D - A (pattern only) s | max rel diff | mollify δ / clamped |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (nx, runs) in [(100, 7), (316, 5), (1000, 3)] {
-        bench(
-            &format!("grid {nx}x{nx}"),
-            &grid(nx - 1, nx - 1, 1.0, 1.0, 0.2, 1),
-            runs,
-        );
+        let name = format!("grid {nx}x{nx}");
+        if wanted(&name) {
+            bench(&name, &grid(nx - 1, nx - 1, 1.0, 1.0, 0.2, 1), runs);
+        }
     }
     for (level, runs) in [(5, 7), (7, 5), (8, 3)] {
-        bench(&format!("icosphere {level}"), &icosphere(level), runs);
+        let name = format!("icosphere {level}");
+        if wanted(&name) {
+            bench(&name, &icosphere(level), runs);
+        }
     }
 }

@@ -197,34 +197,32 @@ pub(crate) fn mesh_geometry(
         ]
     };
 
-    let (epsilon, delta) = if config.mollify_factor > 0.0 && !triangles.is_empty() {
-        mollify_delta(triangles, &corners, config.mollify_factor, parallel)
+    // First pass: the extrinsic geometry of every face, which is final unless mollification
+    // finds a triangle without the margin (rare on real meshes).
+    let bound = config.cot_bound;
+    let extrinsic = |t: &[u32; 3]| extrinsic_face(corners(t), bound);
+    let mut faces: Vec<FaceGeometry> = if parallel {
+        triangles.par_iter().map(extrinsic).collect()
+    } else {
+        triangles.iter().map(extrinsic).collect()
+    };
+
+    let (epsilon, delta) = if config.mollify_factor > 0.0 && !faces.is_empty() {
+        mollify_delta(&faces, config.mollify_factor)
     } else {
         (0.0, 0.0)
     };
-
-    let bound = config.cot_bound;
-    let eval = |t: &[u32; 3]| {
-        let p = corners(t);
-        if delta > 0.0 {
-            let sq = side_sq_lengths(p);
-            intrinsic_face(
-                [
-                    sq[0].sqrt() + delta,
-                    sq[1].sqrt() + delta,
-                    sq[2].sqrt() + delta,
-                ],
-                bound,
-            )
+    if delta > 0.0 {
+        let intrinsic = |g: &mut FaceGeometry| {
+            let l = g.sq_len.map(|sq| sq.sqrt() + delta);
+            *g = intrinsic_face(l, bound);
+        };
+        if parallel {
+            faces.par_iter_mut().for_each(intrinsic);
         } else {
-            extrinsic_face(p, bound)
+            faces.iter_mut().for_each(intrinsic);
         }
-    };
-    let faces: Vec<FaceGeometry> = if parallel {
-        triangles.par_iter().map(eval).collect()
-    } else {
-        triangles.iter().map(eval).collect()
-    };
+    }
 
     let mut report = LaplacianReport {
         mollify_delta: delta,
@@ -239,39 +237,21 @@ pub(crate) fn mesh_geometry(
     MeshGeometry { faces, report }
 }
 
-/// Returns `(ε, δ)`: the requested margin and the smallest shift of all lengths achieving it.
-fn mollify_delta<F>(triangles: &[[u32; 3]], corners: &F, factor: f64, parallel: bool) -> (f64, f64)
-where
-    F: Fn(&[u32; 3]) -> [[f64; 3]; 3] + Sync,
-{
-    let lengths = |t: &[u32; 3]| {
-        let sq = side_sq_lengths(corners(t));
-        [sq[0].sqrt(), sq[1].sqrt(), sq[2].sqrt()]
-    };
-    // Sum in a fixed order (serial) so ε does not depend on the thread count.
-    let sum: f64 = triangles
-        .iter()
-        .map(|t| {
-            let l = lengths(t);
-            l[0] + l[1] + l[2]
-        })
-        .sum();
-    let epsilon = factor * sum / (3.0 * triangles.len() as f64);
-    // A max is exact in any order, so this part may run in parallel.
-    let violation = |t: &[u32; 3]| {
-        let l = lengths(t);
-        let mut worst = 0.0_f64;
+/// Returns `(ε, δ)`: the requested margin and the smallest shift of all lengths achieving it,
+/// `δ = max(0, ε − min over faces and corners of (l_i + l_j − l_k))`. Serial, in face order, so
+/// `ε` (a sum) does not depend on the thread count.
+fn mollify_delta(faces: &[FaceGeometry], factor: f64) -> (f64, f64) {
+    let mut sum = 0.0;
+    let mut min_margin = f64::INFINITY;
+    for g in faces {
+        let l = g.sq_len.map(f64::sqrt);
+        sum += l[0] + l[1] + l[2];
         for k in 0..3 {
-            worst = worst.max(epsilon - (l[(k + 1) % 3] + l[(k + 2) % 3] - l[k]));
+            min_margin = min_margin.min(l[(k + 1) % 3] + l[(k + 2) % 3] - l[k]);
         }
-        worst
-    };
-    let delta = if parallel {
-        triangles.par_iter().map(violation).reduce(|| 0.0, f64::max)
-    } else {
-        triangles.iter().map(violation).fold(0.0, f64::max)
-    };
-    (epsilon, delta)
+    }
+    let epsilon = factor * sum / (3.0 * faces.len() as f64);
+    (epsilon, (epsilon - min_margin).max(0.0))
 }
 
 #[cfg(test)]

@@ -78,3 +78,8 @@ pub use mass::{MassKind, diagonal_csr, mass_matrix, mass_matrix_csr, mass_matrix
 pub use operators::{Operators, mesh_operators, operators};
 pub use paper::paper_operator;
 pub use validate::{max_asymmetry, max_row_sum};
+
+// Compile and run the README's example with the doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
