@@ -171,7 +171,11 @@ pub(crate) fn parse_i64(token: &[u8], line: usize, what: &str) -> Result<i64, Re
             }
         }
     }
-    let value = if negative { Some(value) } else { value.checked_neg() };
+    let value = if negative {
+        Some(value)
+    } else {
+        value.checked_neg()
+    };
     match value {
         Some(v) if ok => Ok(v),
         _ => Err(ReadError::Syntax {
@@ -226,10 +230,30 @@ mod tests {
 
     #[test]
     fn integers_parse_like_str_parse() {
-        for t in ["0", "-0", "+7", "-12", "9223372036854775807", "-9223372036854775808"] {
-            assert_eq!(parse_i64(t.as_bytes(), 1, "x").unwrap(), t.parse::<i64>().unwrap());
+        for t in [
+            "0",
+            "-0",
+            "+7",
+            "-12",
+            "9223372036854775807",
+            "-9223372036854775808",
+        ] {
+            assert_eq!(
+                parse_i64(t.as_bytes(), 1, "x").unwrap(),
+                t.parse::<i64>().unwrap()
+            );
         }
-        for t in ["", "-", "+", "1.5", "1e3", "9223372036854775808", "--1", "0x10", "１"] {
+        for t in [
+            "",
+            "-",
+            "+",
+            "1.5",
+            "1e3",
+            "9223372036854775808",
+            "--1",
+            "0x10",
+            "１",
+        ] {
             assert!(parse_i64(t.as_bytes(), 1, "x").is_err(), "{t}");
         }
     }
