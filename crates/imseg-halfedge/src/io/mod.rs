@@ -10,7 +10,7 @@
 //!   any reading. Errors say where: file, line, byte offset, face and index ([`ReadError`]).
 //! - Positions keep the file's vertex order, including vertices no face uses; polygons are
 //!   fan-triangulated `(v0, vi, vi+1)` in file order; nothing is welded or dropped (that is
-//!   [`crate::clean`]'s job, which keeps the index maps).
+//!   [`clean()`](crate::clean())'s job, which keeps the index maps).
 //! - Writers ([`write_off`], [`write_obj`], [`write_ply`], [`write_seg`]) take any [`Write`] and
 //!   return [`std::io::Error`]; [`write_atomically`] and [`write_path`] create files that either
 //!   appear complete or not at all, and name the path in a [`WriteError`].
