@@ -55,8 +55,38 @@ pub struct RenderOptions {
     /// Colour where no surface is drawn, RGB. Default white.
     pub background: [u8; 3],
     /// Samples per pixel along each axis, 1..=4: 2 means 2×2 samples averaged into one pixel,
-    /// which smooths silhouettes and boundary lines at about 1.5× the cost of 1. Default 2.
+    /// which smooths silhouettes and boundary lines at about twice the cost of 1. Default 2.
     pub supersample: u32,
+    /// The model axis drawn upwards, the cameras circling around it. Default [`UpAxis::Y`]
+    /// (most OBJ files); the Princeton Segmentation Benchmark models are mostly z-up.
+    pub up_axis: UpAxis,
+}
+
+/// The model axis that points up in the pictures.
+///
+/// The axes are permuted cyclically, so the view stays right-handed: with y up, view 0 looks
+/// from +z with x to the right; with z up, from +x with y to the right; with x up, from +y
+/// with z to the right.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UpAxis {
+    /// +x is up.
+    X,
+    /// +y is up.
+    #[default]
+    Y,
+    /// +z is up.
+    Z,
+}
+
+impl UpAxis {
+    /// Index of the up axis in a position.
+    fn index(self) -> usize {
+        match self {
+            UpAxis::X => 0,
+            UpAxis::Y => 1,
+            UpAxis::Z => 2,
+        }
+    }
 }
 
 impl Default for RenderOptions {
@@ -68,6 +98,7 @@ impl Default for RenderOptions {
             boundary_lines: true,
             background: [255, 255, 255],
             supersample: 2,
+            up_axis: UpAxis::Y,
         }
     }
 }
@@ -130,9 +161,10 @@ pub fn label_colors(labels: &[u32]) -> Vec<[u8; 3]> {
 /// - `face_labels`: optional #F labels; with `options.boundary_lines`, edges shared by faces
 ///   of different labels are drawn as dark lines (25% brightness) where visible.
 ///
-/// Geometry: y is up; the mesh is centred on its bounding-box centre and scaled uniformly so
+/// Geometry: `options.up_axis` (default y) is up; the mesh is centred on its bounding-box centre and scaled uniformly so
 /// that its bounding sphere fits every view with a 5% margin. View `i` looks at the centre
-/// from azimuth `i * 360 / views` degrees around y (view 0 from +z) and 20° above the
+/// from azimuth `i * 360 / views` degrees around the up axis (view 0 from +z when y is up,
+/// see [`UpAxis`]) and 20° above the
 /// horizon, orthographically. Shading is Lambert with a headlight and ambient 0.25, two-sided
 /// (|n·l|), so meshes with inward-facing normals look the same as outward ones.
 ///
@@ -192,7 +224,7 @@ pub fn render(
     };
     let views: Vec<Vec<u8>> = (0..options.views)
         .into_par_iter()
-        .map(|v| render_view(&scene, &Camera::orbit(v, options.views)))
+        .map(|v| render_view(&scene, &Camera::orbit(v, options.views, options.up_axis)))
         .collect();
     compose(&views, options)
 }
@@ -457,16 +489,29 @@ struct Camera {
 }
 
 impl Camera {
-    /// View `i` of `n` on a circle around y, elevated by [`ELEVATION_DEG`].
-    fn orbit(i: u32, n: u32) -> Self {
+    /// View `i` of `n` on a circle around the up axis, elevated by [`ELEVATION_DEG`].
+    fn orbit(i: u32, n: u32, up_axis: UpAxis) -> Self {
         let azimuth = std::f64::consts::TAU * i as f64 / n as f64;
         let elevation = ELEVATION_DEG.to_radians();
         let (sa, ca) = azimuth.sin_cos();
         let (se, ce) = elevation.sin_cos();
+        // Built for y up, then the axes are permuted cyclically so that y goes to the up axis.
         let toward = [sa * ce, se, ca * ce];
         let right = [ca, 0.0, -sa];
         let up = cross(toward, right);
-        Self { right, up, toward }
+        let u = up_axis.index();
+        let to_world = |c: [f64; 3]| {
+            let mut w = [0.0; 3];
+            w[(u + 2) % 3] = c[0];
+            w[u] = c[1];
+            w[(u + 1) % 3] = c[2];
+            w
+        };
+        Self {
+            right: to_world(right),
+            up: to_world(up),
+            toward: to_world(toward),
+        }
     }
 }
 
@@ -889,6 +934,7 @@ mod tests {
             boundary_lines: true,
             // Green: a blend of the white test surfaces with it keeps a bright channel.
             background: [0, 255, 0],
+            up_axis: UpAxis::Y,
         }
     }
 
@@ -904,7 +950,7 @@ mod tests {
             (o.width * o.supersample) as usize,
             (o.height * o.supersample) as usize,
         );
-        let cam = Camera::orbit(view, o.views);
+        let cam = Camera::orbit(view, o.views, o.up_axis);
         let d = sub(p, f.centre);
         [
             (f.half_w + f.scale * dot(d, cam.right)) / ss,
@@ -1251,6 +1297,53 @@ mod tests {
             (png::ColorType::Rgb, png::BitDepth::Eight)
         );
         assert_eq!(&buf[..info.buffer_size()], &img.rgb[..]);
+    }
+
+    #[test]
+    fn up_axis_permutes_the_model_axes() {
+        let (pos, tris) = uv_sphere(24, 12);
+        // Squash the sphere along y so the views show which way is up.
+        let pos_y: Vec<[f64; 3]> = pos
+            .iter()
+            .map(|p| [p[0], 0.3 * p[1] + 0.1 * p[2], p[2]])
+            .collect();
+        let labels: Vec<u32> = (0..tris.len()).map(|f| (f % 4) as u32).collect();
+        let colors = label_colors(&labels);
+        let o = options(64, 48, 3, 2);
+        let y_up = render(&pos_y, &tris, &colors, Some(&labels), &o);
+        for (up_axis, u) in [(UpAxis::Z, 2), (UpAxis::X, 0)] {
+            // Model coordinates (x, y, z) with y up become (.., up = u, ..) cyclically.
+            let permuted: Vec<[f64; 3]> = pos_y
+                .iter()
+                .map(|p| {
+                    let mut w = [0.0; 3];
+                    w[(u + 2) % 3] = p[0];
+                    w[u] = p[1];
+                    w[(u + 1) % 3] = p[2];
+                    w
+                })
+                .collect();
+            let img = render(
+                &permuted,
+                &tris,
+                &colors,
+                Some(&labels),
+                &RenderOptions {
+                    up_axis,
+                    ..o.clone()
+                },
+            );
+            // Dot products summed in another order may round differently at a few edges.
+            let differ = pixels(&img)
+                .zip(pixels(&y_up))
+                .filter(|(a, b)| a != b)
+                .count();
+            assert!(
+                differ * 100 < pixels(&img).count(),
+                "{up_axis:?}: {differ} pixels differ"
+            );
+            assert_ne!(img, render(&permuted, &tris, &colors, Some(&labels), &o));
+        }
     }
 
     #[test]
