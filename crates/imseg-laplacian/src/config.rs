@@ -11,8 +11,13 @@
 ///    nothing changes; otherwise every triangle is evaluated from its mollified lengths
 ///    (Heron's formula for the area), so the operator stays a valid intrinsic Laplacian.
 /// 2. **Clamping**: every corner cotangent is clamped to `[−cot_bound, cot_bound]`. A
-///    cotangent that is `0/0` (a corner with a zero-length side) becomes 0. This bounds the
-///    weights even with mollification off, and is what guarantees "never NaN or inf".
+///    cotangent that is `0/0` (a corner with a zero-length side) becomes 0. In a triangle where
+///    any cotangent was clamped, negative cotangents are then set to 0, so that triangle's
+///    contribution stays positive semi-definite. This bounds the weights even with
+///    mollification off, and is what guarantees "never NaN or inf".
+///
+/// With both on, `L` is positive semi-definite for any finite input. The mass of a triangle
+/// with a clamped cotangent is split area/3 per corner (see [`crate::MassKind`]).
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct LaplacianConfig {

@@ -130,6 +130,7 @@ fn extrinsic_face(p: [[f64; 3]; 3], bound: f64) -> FaceGeometry {
         let num = dot(sub(p[(k + 1) % 3], p[k]), sub(p[(k + 2) % 3], p[k]));
         finish_corner(&mut g, k, num, twice_area, bound);
     }
+    keep_degenerate_face_psd(&mut g);
     g
 }
 
@@ -147,6 +148,7 @@ fn intrinsic_face(l: [f64; 3], bound: f64) -> FaceGeometry {
         let num = 0.5 * (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]);
         finish_corner(&mut g, k, num, twice_area, bound);
     }
+    keep_degenerate_face_psd(&mut g);
     g
 }
 
@@ -157,6 +159,20 @@ fn finish_corner(g: &mut FaceGeometry, k: usize, num: f64, twice_area: f64, boun
     g.n_clamped += u8::from(clamped);
     if num < 0.0 {
         g.obtuse = Some(k as u8);
+    }
+}
+
+/// In a triangle where a cotangent was clamped the three cotangents no longer satisfy
+/// `cot a cot b + cot b cot c + cot c cot a = 1`, and the face's energy
+/// `½ Σ cot_k (f_i − f_j)²` can become indefinite (the clamped collinear triangle `(B, −B, B)`
+/// is). Dropping its negative cotangents makes every weight non-negative, so the face stays
+/// positive semi-definite.
+#[inline]
+fn keep_degenerate_face_psd(g: &mut FaceGeometry) {
+    if g.n_clamped > 0 {
+        for c in &mut g.cot {
+            *c = c.max(0.0);
+        }
     }
 }
 
@@ -288,7 +304,8 @@ mod tests {
         // Collinear, distinct: the middle corner is 180 degrees.
         let p = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0]];
         let g = extrinsic_face(p, 1e5);
-        assert_eq!(g.cot, [1e5, -1e5, 1e5]);
+        // The 180° corner's −1e5 is dropped to keep the face positive semi-definite.
+        assert_eq!(g.cot, [1e5, 0.0, 1e5]);
         assert_eq!(g.n_clamped, 3);
     }
 

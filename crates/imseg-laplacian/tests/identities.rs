@@ -305,6 +305,12 @@ fn slivers_and_degenerate_triangles_stay_finite() {
     }] {
         let (l, report) = cotan_laplacian_with(&p, &t, &config).unwrap();
         assert!(l.data().iter().all(|v| v.is_finite()), "{report:?}");
+        let mut rng = SplitMix(5);
+        let abs_sum: f64 = l.data().iter().map(|v| v.abs()).sum();
+        for _ in 0..50 {
+            let x: Vec<f64> = (0..p.len()).map(|_| 2.0 * rng.unit() - 1.0).collect();
+            assert!(quad_form(&l, &x) >= -1e-12 * abs_sum, "not PSD: {report:?}");
+        }
         assert_eq!(max_asymmetry(&l), 0.0);
         assert!(max_row_sum(&l) <= 1e-12 * max_abs_diag(&l));
         assert!(
@@ -556,4 +562,48 @@ fn sphere_harmonic_rayleigh_quotient_converges_at_second_order() {
         "error ratio {} ({e3}, {e4})",
         e3 / e4
     );
+}
+
+#[test]
+fn random_soups_never_produce_non_finite_values() {
+    // A seeded fuzz loop over small soups with snapped coordinates (so coincident and collinear
+    // vertices are common) and repeated indices: every construction either succeeds with finite,
+    // symmetric, zero-row-sum output or reports a named error.
+    let mut rng = SplitMix(99);
+    for case in 0..500 {
+        let nv = 3 + (rng.next_u64() % 8) as usize;
+        let nf = 1 + (rng.next_u64() % 12) as usize;
+        let p: Vec<[f64; 3]> = (0..nv)
+            .map(|_| [0; 3].map(|_: i32| (rng.next_u64() % 3) as f64 * 0.5))
+            .collect();
+        let t: Vec<[u32; 3]> = (0..nf)
+            .map(|_| [0; 3].map(|_: i32| (rng.next_u64() % nv as u64) as u32))
+            .collect();
+        let mut config = LaplacianConfig::default();
+        config.mollify_factor = if case % 2 == 0 { 1e-5 } else { 0.0 };
+        let (l, _) = cotan_laplacian_with(&p, &t, &config).unwrap();
+        assert!(l.data().iter().all(|v| v.is_finite()), "case {case}");
+        assert_eq!(max_asymmetry(&l), 0.0, "case {case}");
+        let abs_sum: f64 = l.data().iter().map(|v| v.abs()).sum();
+        for _ in 0..10 {
+            let x: Vec<f64> = (0..nv).map(|_| 2.0 * rng.unit() - 1.0).collect();
+            assert!(
+                quad_form(&l, &x) >= -1e-12 * abs_sum,
+                "case {case}: not PSD"
+            );
+        }
+        assert!(
+            max_row_sum(&l) <= 1e-12 * max_abs_diag(&l).max(1.0),
+            "case {case}"
+        );
+        for kind in [MassKind::Voronoi, MassKind::Barycentric] {
+            match mass_matrix_with(&p, &t, kind, &config) {
+                Ok((m, _)) => assert!(m.iter().all(|v| v.is_finite() && *v > 0.0)),
+                Err(LaplacianError::ZeroMass { .. }) => {}
+                Err(e) => panic!("case {case}: unexpected {e}"),
+            }
+        }
+        let g = combinatorial_laplacian(nv, &t).unwrap();
+        assert_eq!(max_row_sum(&g), 0.0);
+    }
 }
