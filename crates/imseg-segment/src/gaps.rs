@@ -50,6 +50,26 @@ pub enum GapRule {
     /// eigenvalues) it is always exactly 1, its maximum, so that k always ranks first when in
     /// range.
     Relative,
+    /// The relative gap scaled by a power of k: `(λ_k − λ_{k−1}) / λ_k · k^exponent`.
+    ///
+    /// Why: by Weyl's law λ_k ≈ 4πk / Area, so `λ_k / k` is the mean spacing of the band below
+    /// k and `k · gap / λ_k` is the gap in units of that spacing: scale-free and, for a
+    /// spectrum without structure, the same for every k (`exponent = 1`). `exponent = 0` is
+    /// [`GapRule::Relative`], which prefers small k like 1/k. In between, `k^(exponent − 1)`
+    /// is a mild prior towards fewer segments, which is what human segmenters show.
+    ///
+    /// Measured (scratch harness, not part of the crate): first 40 eigenvalues of the
+    /// cotangent Laplacian with mixed-Voronoi mass at full resolution on the 38 PSB dev meshes,
+    /// best candidate in k ∈ [2, 20] (resp. [3, 20]) against the range of the human segment
+    /// counts of each mesh. Inside the human range: exponent 0 (Relative) 10/38 (15/38);
+    /// 0.5: 15 (17); 0.7: 18 (21); **0.75: 20 (22)**; 0.8: 20 (21); 1.0: 18 (18); Absolute
+    /// 15 (on [2, 20]); LocalSpacing w = 3: 14 (17). Mean |k − median human count| at 0.75: 3.58
+    /// (3.39), against 4.71 (3.45) for Relative. The default exponent 0.75 sits in the middle
+    /// of the 0.7–0.8 plateau rather than on a tuned peak.
+    Weyl {
+        /// Power of k (default 0.75); 0 gives the relative gap, 1 the Weyl-normalized gap.
+        exponent: f64,
+    },
     /// The gap divided by the local mean spacing of the band around it:
     /// `(λ_k − λ_{k−1}) / mean{ λ_j − λ_{j−1} : j ∈ [k−w, k+w], j ≠ k, j ≥ c }` with
     /// `w = half_width`, clipped to the band and floored at a millionth of the mean spacing of
@@ -61,7 +81,9 @@ pub enum GapRule {
     /// the spacing cancels), is invariant to the mesh's scale, and stays finite for exact
     /// multiplets (a cluster of near-equal eigenvalues followed by a jump, the signature of k
     /// similar protrusions, scores very high, as it should). The gap itself is excluded from
-    /// its own reference so one huge gap does not hide itself.
+    /// its own reference so one huge gap does not hide itself. On the PSB dev meshes (see
+    /// [`GapRule::Weyl`]) it picks k too high (14/38 inside the human range with w = 3), since
+    /// it has no preference for few segments.
     LocalSpacing {
         /// Number of neighbouring gaps on each side in the reference mean (default 3).
         half_width: usize,
@@ -69,9 +91,9 @@ pub enum GapRule {
 }
 
 impl Default for GapRule {
-    /// `LocalSpacing { half_width: 3 }`.
+    /// `Weyl { exponent: 0.75 }` (see there for why and what was measured).
     fn default() -> Self {
-        GapRule::LocalSpacing { half_width: 3 }
+        GapRule::Weyl { exponent: 0.75 }
     }
 }
 
@@ -165,6 +187,13 @@ fn score(lam: &[f64], c: usize, k: usize, rule: GapRule) -> f64 {
         GapRule::Relative => {
             if lam[k] > 0.0 {
                 gap / lam[k]
+            } else {
+                0.0
+            }
+        }
+        GapRule::Weyl { exponent } => {
+            if lam[k] > 0.0 {
+                gap / lam[k] * (k as f64).powf(exponent)
             } else {
                 0.0
             }

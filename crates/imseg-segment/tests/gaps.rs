@@ -4,11 +4,14 @@
 use imseg_segment::SegmentError;
 use imseg_segment::gaps::{GapRule, count_zero_eigenvalues, rank_gaps};
 
-const RULES: [GapRule; 3] = [
+const RULES: [GapRule; 4] = [
     GapRule::Absolute,
     GapRule::Relative,
+    GapRule::Weyl { exponent: 0.75 },
     GapRule::LocalSpacing { half_width: 3 },
 ];
+
+const LOCAL: GapRule = GapRule::LocalSpacing { half_width: 3 };
 
 /// λ_0 = 0, λ_j = j (unit spacing), then everything from index `at` on shifted up by `jump`.
 fn planted(len: usize, at: usize, jump: f64) -> Vec<f64> {
@@ -46,12 +49,12 @@ fn all_candidates_in_range_are_reported_best_first() {
 #[test]
 fn linear_growth_has_no_preferred_gap() {
     // λ_k = k: every gap is 1. Absolute and LocalSpacing score all alike (ties go to the
-    // smaller k); Relative shows its 1/k bias exactly.
+    // smaller k); Relative shows its 1/k bias exactly, Weyl its k^(exponent − 1).
     let band: Vec<f64> = (0..40).map(|j| j as f64).collect();
     let abs = rank_gaps(&band, GapRule::Absolute, (2, 20)).unwrap();
     assert!(abs.iter().all(|c| c.score == 1.0));
     assert_eq!(abs[0].k, 2);
-    let local = rank_gaps(&band, GapRule::default(), (2, 20)).unwrap();
+    let local = rank_gaps(&band, LOCAL, (2, 20)).unwrap();
     assert!(local.iter().all(|c| (c.score - 1.0).abs() < 1e-12));
     let rel = rank_gaps(&band, GapRule::Relative, (2, 20)).unwrap();
     for c in &rel {
@@ -61,13 +64,21 @@ fn linear_growth_has_no_preferred_gap() {
         rel.iter().map(|c| c.k).collect::<Vec<_>>(),
         (2..=20).collect::<Vec<_>>()
     );
+    // Weyl with exponent 1 is the gap in units of the mean spacing below k: exactly 1 here;
+    // with 0.75 it keeps a k^(-1/4) preference for fewer segments.
+    let flat = rank_gaps(&band, GapRule::Weyl { exponent: 1.0 }, (2, 20)).unwrap();
+    assert!(flat.iter().all(|c| (c.score - 1.0).abs() < 1e-12));
+    let weyl = rank_gaps(&band, GapRule::default(), (2, 20)).unwrap();
+    for c in &weyl {
+        assert!((c.score - (c.k as f64).powf(-0.25)).abs() < 1e-12);
+    }
 }
 
 #[test]
 fn local_spacing_resists_growing_spacing() {
     // λ_k = k + 0.05 k² (spacing 1.05 … 4.85 grows with k) with a gap of 3 planted at k = 5.
     // The planted gap (4.45) is smaller than the top spacing, so the paper's absolute rule
-    // picks the end of the band; the local rule finds the plant.
+    // picks the end of the band; the local and Weyl rules find the plant.
     let band: Vec<f64> = (0..40)
         .map(|j| {
             let j = j as f64;
@@ -76,12 +87,16 @@ fn local_spacing_resists_growing_spacing() {
         .collect();
     let abs = rank_gaps(&band, GapRule::Absolute, (2, 39)).unwrap();
     assert_eq!(abs[0].k, 39);
-    let local = rank_gaps(&band, GapRule::default(), (2, 39)).unwrap();
+    let local = rank_gaps(&band, LOCAL, (2, 39)).unwrap();
     assert_eq!(local[0].k, 5);
     assert!(
         local[0].score > 2.5 && local[1].score < 1.5,
         "{:?}",
         &local[..2]
+    );
+    assert_eq!(
+        rank_gaps(&band, GapRule::default(), (2, 39)).unwrap()[0].k,
+        5
     );
 }
 
