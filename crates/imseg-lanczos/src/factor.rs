@@ -1,0 +1,402 @@
+//! Sparse symmetric factorization of `A = L − σM` with faer's Cholesky (AMD ordering,
+//! automatic simplicial / supernodal choice), symbolic analysis reusable across shifts.
+//!
+//! References: T. A. Davis, *Direct Methods for Sparse Linear Systems* (SIAM 2006) for the
+//! symbolic/numeric split; P. R. Amestoy, T. A. Davis, I. S. Duff, "An approximate minimum degree
+//! ordering algorithm", SIAM J. Matrix Anal. Appl. 17 (1996). The kernels are faer's
+//! (`faer::sparse::linalg::cholesky`); this file only adapts the caller's CSR arrays (a symmetric
+//! CSR matrix *is* its CSC form, so faer reads them without a copy) and names the errors.
+
+use crate::sparse::{Csr, Mass, MassOp};
+use crate::{Block, EigenError};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Par, Side};
+use sprs::{CsMat, CsMatView};
+use std::sync::Arc;
+
+/// The symbolic analysis (AMD ordering, elimination tree, supernodes) of a sparsity pattern,
+/// shared by every numeric [`Factorization`] of a matrix with exactly that pattern.
+#[derive(Debug, Clone)]
+pub struct Symbolic {
+    inner: Arc<SymbolicCholesky<usize>>,
+    indptr: Arc<Vec<usize>>,
+    indices: Arc<Vec<usize>>,
+}
+
+impl Symbolic {
+    /// Analyzes the pattern of a square CSR matrix (sorted indices, full symmetric storage, #V by
+    /// #V; the values are checked for symmetry but otherwise unused).
+    pub fn analyze(pattern: CsMatView<'_, f64>) -> Result<Symbolic, EigenError> {
+        let csr = Csr::new(pattern.view(), "matrix to factorize")?;
+        let n = csr.n;
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &csr.indptr[..], None, csr.indices);
+        let inner = factorize_symbolic_cholesky(
+            sym,
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(|e| EigenError::Factorization {
+            pivot: None,
+            reason: format!("symbolic analysis failed: {e:?}"),
+        })?;
+        Ok(Symbolic {
+            inner: Arc::new(inner),
+            indptr: Arc::new(csr.indptr.to_vec()),
+            indices: Arc::new(csr.indices.to_vec()),
+        })
+    }
+
+    /// Matrix dimension #V.
+    pub fn n(&self) -> usize {
+        self.inner.nrows()
+    }
+
+    /// Number of stored values of the factor (the fill, including supernodal padding).
+    pub fn factor_len(&self) -> usize {
+        self.inner.len_val()
+    }
+
+    /// Whether faer chose the supernodal (dense-block) kernels for this pattern.
+    pub fn is_supernodal(&self) -> bool {
+        matches!(
+            self.inner.raw(),
+            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
+        )
+    }
+
+    fn view<'a>(&'a self, data: &'a [f64]) -> SparseColMatRef<'a, usize, f64> {
+        let n = self.n();
+        SparseColMatRef::new(
+            SymbolicSparseColMatRef::new_checked(n, n, &self.indptr[..], None, &self.indices[..]),
+            data,
+        )
+    }
+
+    fn same_pattern(&self, a: &Csr<'_>) -> Result<(), EigenError> {
+        if a.n != self.n() {
+            return Err(EigenError::DimensionMismatch {
+                what: "matrix dimension against the symbolic analysis",
+                expected: self.n(),
+                found: a.n,
+            });
+        }
+        if a.indptr[..] != self.indptr[..] || a.indices != &self.indices[..] {
+            return Err(EigenError::InvalidInput(
+                "the matrix pattern differs from the one the symbolic analysis was made for".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Maps a pivot index in elimination order back to the caller's row numbering.
+    fn original_row(&self, permuted: usize) -> usize {
+        match self.inner.perm() {
+            Some(p) => p.arrays().0.get(permuted).copied().unwrap_or(permuted),
+            None => permuted,
+        }
+    }
+}
+
+/// Which numeric factorization a [`Factorization`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FactorKind {
+    /// Cholesky `A = LLᵀ` (A positive definite).
+    Llt,
+    /// `A = LDLᵀ` without pivoting (A symmetric, possibly indefinite, no zero pivots).
+    Ldlt,
+}
+
+/// A numeric factorization of a symmetric matrix `A` (#V by #V), ready for multi-column solves.
+#[derive(Debug)]
+pub struct Factorization {
+    symbolic: Symbolic,
+    values: Vec<f64>,
+    kind: FactorKind,
+}
+
+impl Factorization {
+    /// Cholesky factorization of the SPD matrix `a`, whose pattern must be the one `symbolic` was
+    /// analyzed for.
+    ///
+    /// Fails with [`EigenError::Factorization`] naming the pivot row when `a` is not positive
+    /// definite.
+    pub fn new(symbolic: &Symbolic, a: CsMatView<'_, f64>) -> Result<Factorization, EigenError> {
+        let csr = Csr::new(a.view(), "matrix to factorize")?;
+        symbolic.same_pattern(&csr)?;
+        let mut values = vec![0.0; symbolic.inner.len_val()];
+        let req = symbolic
+            .inner
+            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        let mut buf = MemBuffer::new(req);
+        let res = symbolic.inner.factorize_numeric_llt(
+            &mut values,
+            symbolic.view(csr.data),
+            Side::Lower,
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut buf),
+            Default::default(),
+        );
+        match res {
+            Ok(_) => Ok(Factorization {
+                symbolic: symbolic.clone(),
+                values,
+                kind: FactorKind::Llt,
+            }),
+            Err(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }) => {
+                let row = symbolic.original_row(index);
+                Err(EigenError::Factorization {
+                    pivot: Some(row),
+                    reason: format!(
+                        "matrix is not positive definite (non-positive pivot at elimination step {index})"
+                    ),
+                })
+            }
+        }
+    }
+
+    /// `LDLᵀ` factorization without pivoting of a symmetric, possibly indefinite `a` (same pattern
+    /// as `symbolic`). Fails with [`EigenError::Factorization`] on an exactly zero pivot. Without
+    /// pivoting this is only stable when `a` is not too indefinite (e.g. a shift inside the
+    /// spectrum but away from every eigenvalue).
+    pub fn new_ldlt(
+        symbolic: &Symbolic,
+        a: CsMatView<'_, f64>,
+    ) -> Result<Factorization, EigenError> {
+        let csr = Csr::new(a.view(), "matrix to factorize")?;
+        symbolic.same_pattern(&csr)?;
+        let mut values = vec![0.0; symbolic.inner.len_val()];
+        let req = symbolic
+            .inner
+            .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default());
+        let mut buf = MemBuffer::new(req);
+        let res = symbolic.inner.factorize_numeric_ldlt(
+            &mut values,
+            symbolic.view(csr.data),
+            Side::Lower,
+            LdltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut buf),
+            Default::default(),
+        );
+        match res {
+            Ok(_) => {}
+            Err(faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index }) => {
+                return Err(EigenError::Factorization {
+                    pivot: Some(symbolic.original_row(index)),
+                    reason: format!("zero pivot at elimination step {index}"),
+                });
+            }
+        }
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(EigenError::Factorization {
+                pivot: None,
+                reason: "LDLᵀ produced non-finite values (matrix too close to singular)".into(),
+            });
+        }
+        Ok(Factorization {
+            symbolic: symbolic.clone(),
+            values,
+            kind: FactorKind::Ldlt,
+        })
+    }
+
+    /// Cholesky when `a` is positive definite, otherwise `LDLᵀ` ([`Factorization::new_ldlt`]).
+    pub fn new_with_fallback(
+        symbolic: &Symbolic,
+        a: CsMatView<'_, f64>,
+    ) -> Result<Factorization, EigenError> {
+        match Factorization::new(symbolic, a.view()) {
+            Ok(f) => Ok(f),
+            Err(EigenError::Factorization { .. }) => Factorization::new_ldlt(symbolic, a),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Which factorization this is.
+    pub fn kind(&self) -> FactorKind {
+        self.kind
+    }
+
+    /// Matrix dimension #V.
+    pub fn n(&self) -> usize {
+        self.symbolic.n()
+    }
+
+    /// The symbolic analysis this factorization uses.
+    pub fn symbolic(&self) -> &Symbolic {
+        &self.symbolic
+    }
+
+    pub(crate) fn solve_mat_in_place(&self, rhs: faer::MatMut<'_, f64>) {
+        assert_eq!(
+            rhs.nrows(),
+            self.n(),
+            "right-hand side has the wrong number of rows"
+        );
+        if rhs.ncols() == 0 {
+            return;
+        }
+        let sym = &*self.symbolic.inner;
+        let req = sym.solve_in_place_scratch::<f64>(rhs.ncols(), Par::Seq);
+        let mut buf = MemBuffer::new(req);
+        let stack = MemStack::new(&mut buf);
+        match self.kind {
+            FactorKind::Llt => LltRef::new(sym, &self.values).solve_in_place_with_conj(
+                Conj::No,
+                rhs,
+                Par::Seq,
+                stack,
+            ),
+            FactorKind::Ldlt => LdltRef::new(sym, &self.values).solve_in_place_with_conj(
+                Conj::No,
+                rhs,
+                Par::Seq,
+                stack,
+            ),
+        }
+    }
+
+    /// Overwrites every column `b` of `rhs` (#V by k) with `A⁻¹ b`. Sequential, so the result is
+    /// bit-identical on any thread count. Panics if `rhs.n_rows() != n` (a caller bug).
+    pub fn solve_in_place(&self, rhs: &mut Block) {
+        assert_eq!(
+            rhs.n_rows(),
+            self.n(),
+            "right-hand side has {} rows, the factorization {}",
+            rhs.n_rows(),
+            self.n()
+        );
+        self.solve_mat_in_place(rhs.mat_mut());
+    }
+}
+
+/// Builds `A = L − σM` (#V by #V CSR, sorted, full symmetric storage) on the union of the
+/// patterns of `L` and `M`; the diagonal is always stored, so two shifts give the same pattern and
+/// can share one [`Symbolic`].
+pub fn shifted(
+    l: CsMatView<'_, f64>,
+    mass: &Mass<'_>,
+    sigma: f64,
+) -> Result<CsMat<f64>, EigenError> {
+    let l = Csr::new(l.view(), "L")?;
+    let n = l.n;
+    let m = MassOp::new(mass, n)?;
+    let mut indptr = Vec::with_capacity(n + 1);
+    let mut indices = Vec::with_capacity(l.indices.len() + n);
+    let mut data = Vec::with_capacity(l.indices.len() + n);
+    indptr.push(0);
+    for r in 0..n {
+        let (lc, lv) = l.row(r);
+        let (mc, mv, scale): (&[usize], &[f64], f64) = match &m {
+            MassOp::Identity(_) | MassOp::Diagonal(_) => (&[], &[], 0.0),
+            MassOp::Sparse(c, _) => {
+                let (c, v) = c.row(r);
+                (c, v, 1.0)
+            }
+        };
+        let diag_m = match &m {
+            MassOp::Identity(_) => 1.0,
+            MassOp::Diagonal(d) => d[r],
+            MassOp::Sparse(..) => 0.0,
+        };
+        // Merge the two sorted rows plus the diagonal position.
+        let (mut i, mut j) = (0, 0);
+        let mut diag_done = false;
+        loop {
+            let next_l = lc.get(i).copied().unwrap_or(usize::MAX);
+            let next_m = mc.get(j).copied().unwrap_or(usize::MAX);
+            let mut c = next_l.min(next_m);
+            if !diag_done && r <= c {
+                c = r;
+            }
+            if c == usize::MAX {
+                break;
+            }
+            let mut v = 0.0;
+            if next_l == c {
+                v += lv[i];
+                i += 1;
+            }
+            if next_m == c {
+                v -= sigma * scale * mv[j];
+                j += 1;
+            }
+            if c == r {
+                v -= sigma * diag_m;
+                diag_done = true;
+            }
+            indices.push(c);
+            data.push(v);
+        }
+        indptr.push(indices.len());
+    }
+    Ok(CsMat::new((n, n), indptr, indices, data))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn path(n: usize) -> CsMat<f64> {
+        let mut tri = sprs::TriMat::new((n, n));
+        for i in 0..n - 1 {
+            tri.add_triplet(i, i + 1, -1.0);
+            tri.add_triplet(i + 1, i, -1.0);
+            tri.add_triplet(i, i, 1.0);
+            tri.add_triplet(i + 1, i + 1, 1.0);
+        }
+        tri.to_csr()
+    }
+
+    #[test]
+    fn shifted_adds_diagonal_and_solves() {
+        let l = path(6);
+        let m = vec![2.0; 6];
+        let a = shifted(l.view(), &Mass::Diagonal(&m), -0.5).unwrap();
+        assert_eq!(a.nnz(), l.nnz());
+        for i in 0..6 {
+            assert_eq!(
+                a.get(i, i).copied().unwrap(),
+                l.get(i, i).copied().unwrap() + 1.0
+            );
+        }
+        let sym = Symbolic::analyze(a.view()).unwrap();
+        let f = Factorization::new(&sym, a.view()).unwrap();
+        let x: Vec<f64> = (0..6).map(|i| (i as f64).sin() + 0.3).collect();
+        let mut b = Block::zeros(6, 1);
+        Csr::new(a.view(), "a").unwrap().mul_vec(&x, b.col_mut(0));
+        f.solve_in_place(&mut b);
+        for i in 0..6 {
+            assert!((b.col(0)[i] - x[i]).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn indefinite_reports_pivot_and_ldlt_works() {
+        let l = path(5);
+        let a = shifted(l.view(), &Mass::Identity, 0.7).unwrap();
+        let sym = Symbolic::analyze(a.view()).unwrap();
+        match Factorization::new(&sym, a.view()) {
+            Err(EigenError::Factorization { pivot: Some(p), .. }) => assert!(p < 5),
+            other => panic!("expected a factorization error with a pivot, got {other:?}"),
+        }
+        let f = Factorization::new_with_fallback(&sym, a.view()).unwrap();
+        assert_eq!(f.kind(), FactorKind::Ldlt);
+        let x = vec![1.0, -2.0, 0.5, 3.0, 1.5];
+        let mut b = Block::zeros(5, 1);
+        Csr::new(a.view(), "a").unwrap().mul_vec(&x, b.col_mut(0));
+        f.solve_in_place(&mut b);
+        for i in 0..5 {
+            assert!((b.col(0)[i] - x[i]).abs() < 1e-10);
+        }
+    }
+}

@@ -1,0 +1,140 @@
+//! Public checks of eigenpairs: residuals and M-orthonormality.
+
+use crate::linalg::{mass_mul, tn};
+use crate::sparse::{Csr, Mass, MassOp};
+use crate::{Block, EigenError};
+use faer::{Mat, MatRef};
+use sprs::CsMatView;
+
+/// Residuals `r_i = ‖L x_i − λ_i M x_i‖_{M⁻¹} / ((|λ_i| + 1) ‖x_i‖_M)` of the pairs
+/// (`values[i]`, column `i` of `vectors`), `vectors` #V by k.
+///
+/// The `M⁻¹`-norm is the natural dual norm of the pencil (for a lumped mass it weights each
+/// vertex by `1/M_ii`), so the residual does not depend on the mesh resolution or scale of `M`;
+/// the `|λ| + 1` makes it relative for large eigenvalues and absolute near `λ = 0`.
+/// A [`Mass::Sparse`] mass is factorized once for the `M⁻¹`-norm.
+pub fn residuals(
+    l: CsMatView<'_, f64>,
+    mass: &Mass<'_>,
+    values: &[f64],
+    vectors: &Block,
+) -> Result<Vec<f64>, EigenError> {
+    let l = Csr::new(l.view(), "L")?;
+    let m = MassOp::new(mass, l.n)?;
+    check_block(vectors, l.n, values.len())?;
+    Ok(residuals_mat(&l, &m, values, vectors.mat()))
+}
+
+pub(crate) fn check_block(x: &Block, n: usize, k: usize) -> Result<(), EigenError> {
+    if x.n_rows() != n {
+        return Err(EigenError::DimensionMismatch {
+            what: "rows of the vector block",
+            expected: n,
+            found: x.n_rows(),
+        });
+    }
+    if x.n_cols() != k {
+        return Err(EigenError::DimensionMismatch {
+            what: "columns of the vector block (one per eigenvalue)",
+            expected: k,
+            found: x.n_cols(),
+        });
+    }
+    Ok(())
+}
+
+pub(crate) fn residuals_mat(
+    l: &Csr<'_>,
+    m: &MassOp<'_>,
+    values: &[f64],
+    x: MatRef<'_, f64>,
+) -> Vec<f64> {
+    let n = l.n;
+    let mut lx = vec![0.0; n];
+    let mut mx = vec![0.0; n];
+    (0..x.ncols())
+        .map(|j| {
+            let xj = x
+                .col(j)
+                .try_as_col_major()
+                .expect("contiguous column")
+                .as_slice();
+            l.mul_vec(xj, &mut lx);
+            m.mul_vec(xj, &mut mx);
+            let xnorm = xj
+                .iter()
+                .zip(&mx)
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                .max(0.0)
+                .sqrt();
+            let lam = values[j];
+            let r: Vec<f64> = lx.iter().zip(&mx).map(|(a, b)| a - lam * b).collect();
+            let denom = (lam.abs() + 1.0) * xnorm;
+            if denom > 0.0 {
+                m.inv_norm(&r) / denom
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect()
+}
+
+/// `max_ij |(XᵀMX − I)_ij|` for `x` #V by k: zero for an exactly M-orthonormal block.
+pub fn m_orthonormality_error(x: &Block, mass: &Mass<'_>) -> Result<f64, EigenError> {
+    let m = MassOp::new(mass, x.n_rows())?;
+    Ok(m_orth_error_mat(&m, x.mat()))
+}
+
+pub(crate) fn m_orth_error_mat(m: &MassOp<'_>, x: MatRef<'_, f64>) -> f64 {
+    let mx = mass_mul(m, x);
+    let g: Mat<f64> = tn(x, mx.as_ref());
+    let mut err = 0.0f64;
+    for j in 0..g.ncols() {
+        for i in 0..g.nrows() {
+            let e = if i == j { 1.0 } else { 0.0 };
+            err = err.max((g[(i, j)] - e).abs());
+        }
+    }
+    err
+}
+
+/// Final Rayleigh–Ritz of an M-orthonormal block `x` (#V by k) with `L`: returns eigenvalues
+/// ascending, the rotated block (sign-normalized: largest-magnitude entry positive) and residuals.
+pub(crate) fn finalize(
+    l: &Csr<'_>,
+    m: &MassOp<'_>,
+    x: MatRef<'_, f64>,
+) -> (Vec<f64>, Block, Vec<f64>) {
+    let n = l.n;
+    let k = x.ncols();
+    let mut lx = Mat::<f64>::zeros(n, k);
+    for j in 0..k {
+        let xj = x
+            .col(j)
+            .try_as_col_major()
+            .expect("contiguous column")
+            .as_slice();
+        l.mul_vec(xj, lx.col_as_slice_mut(j));
+    }
+    let g = tn(x, lx.as_ref());
+    let (vals, s) = crate::linalg::sym_eig(g.as_ref());
+    let rotated = crate::linalg::nn(x, s.as_ref());
+    let mut block = Block::from_mat(rotated.as_ref());
+    for j in 0..k {
+        let c = block.col_mut(j);
+        let mut best = 0.0f64;
+        for &v in c.iter() {
+            if v.abs() > best.abs() {
+                best = v;
+            }
+        }
+        if best < 0.0 {
+            for v in c.iter_mut() {
+                *v = -*v;
+            }
+        }
+    }
+    let res = residuals_mat(l, m, &vals, block.mat());
+    (vals, block, res)
+}

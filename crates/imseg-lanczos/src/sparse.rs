@@ -1,0 +1,241 @@
+//! Validated views of the caller's CSR matrices, sparse products and the mass matrix.
+//!
+//! Inputs are `sprs` CSR matrices with sorted column indices and *full* symmetric storage (both
+//! triangles), `usize` indices — the layout `imseg-laplacian` produces. A symmetric matrix in CSR
+//! is the same arrays as its CSC form, which is what lets faer read them without copying.
+
+use crate::{Block, EigenError};
+use sprs::CsMatView;
+use std::borrow::Cow;
+
+/// The mass matrix `M` of the pencil `L x = λ M x`: symmetric positive definite, #V by #V.
+#[derive(Clone, Copy, Debug)]
+pub enum Mass<'a> {
+    /// `M = I` (the ordinary eigenproblem `L x = λ x`).
+    Identity,
+    /// A lumped (diagonal) mass: entry `i` is `M_ii > 0`, length #V.
+    Diagonal(&'a [f64]),
+    /// A general sparse SPD mass (CSR, sorted indices, full symmetric storage), e.g. a
+    /// Galerkin-projected `Pᵀ M P`.
+    Sparse(CsMatView<'a, f64>),
+}
+
+/// A validated square CSR matrix with zero-based row pointers.
+#[derive(Debug)]
+pub(crate) struct Csr<'a> {
+    pub n: usize,
+    pub indptr: Cow<'a, [usize]>,
+    pub indices: &'a [usize],
+    pub data: &'a [f64],
+}
+
+impl<'a> Csr<'a> {
+    /// Checks shape, storage order, sorted in-range indices, finite values and symmetry
+    /// (pattern and values, up to `1e-12` relative to the largest entry).
+    pub fn new(a: CsMatView<'a, f64>, what: &str) -> Result<Csr<'a>, EigenError> {
+        let n = a.rows();
+        if a.cols() != n {
+            return Err(EigenError::InvalidInput(format!(
+                "{what} must be square, got {} by {}",
+                n,
+                a.cols()
+            )));
+        }
+        if !a.is_csr() {
+            return Err(EigenError::InvalidInput(format!(
+                "{what} must be stored as CSR"
+            )));
+        }
+        let (raw, all_indices, all_data) = a.into_raw_storage();
+        let (s, e) = (raw[0], raw[n]);
+        let indices: &'a [usize] = &all_indices[s..e];
+        let data: &'a [f64] = &all_data[s..e];
+        let indptr: Cow<'a, [usize]> = if s == 0 {
+            Cow::Borrowed(raw)
+        } else {
+            Cow::Owned(raw.iter().map(|p| p - s).collect())
+        };
+        let csr = Csr {
+            n,
+            indptr,
+            indices,
+            data,
+        };
+        csr.check(what)?;
+        Ok(csr)
+    }
+
+    fn check(&self, what: &str) -> Result<(), EigenError> {
+        let mut max_abs = 0.0f64;
+        for r in 0..self.n {
+            let row = self.row(r);
+            for (k, &c) in row.0.iter().enumerate() {
+                if c >= self.n {
+                    return Err(EigenError::InvalidInput(format!(
+                        "{what}: column index {c} out of range in row r{r}"
+                    )));
+                }
+                if k > 0 && row.0[k - 1] >= c {
+                    return Err(EigenError::InvalidInput(format!(
+                        "{what}: column indices of row r{r} are not strictly increasing"
+                    )));
+                }
+                if !row.1[k].is_finite() {
+                    return Err(EigenError::InvalidInput(format!(
+                        "{what}: entry (r{r}, c{c}) is not finite"
+                    )));
+                }
+                max_abs = max_abs.max(row.1[k].abs());
+            }
+        }
+        let tol = 1e-12 * max_abs;
+        for r in 0..self.n {
+            let (cols, vals) = self.row(r);
+            for (&c, &v) in cols.iter().zip(vals) {
+                if c <= r {
+                    continue;
+                }
+                let (ccols, cvals) = self.row(c);
+                match ccols.binary_search(&r) {
+                    Ok(k) if (cvals[k] - v).abs() <= tol => {}
+                    Ok(_) => {
+                        return Err(EigenError::InvalidInput(format!(
+                            "{what} is not symmetric: entries (r{r}, c{c}) and (r{c}, c{r}) differ"
+                        )));
+                    }
+                    Err(_) => {
+                        return Err(EigenError::InvalidInput(format!(
+                            "{what} must use full symmetric storage: (r{r}, c{c}) is stored but (r{c}, c{r}) is not"
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn row(&self, r: usize) -> (&[usize], &[f64]) {
+        let (s, e) = (self.indptr[r], self.indptr[r + 1]);
+        (&self.indices[s..e], &self.data[s..e])
+    }
+
+    pub fn diag(&self, r: usize) -> f64 {
+        let (cols, vals) = self.row(r);
+        cols.binary_search(&r).map(|k| vals[k]).unwrap_or(0.0)
+    }
+
+    pub fn trace(&self) -> f64 {
+        (0..self.n).map(|r| self.diag(r)).sum()
+    }
+
+    /// `y = A x` for one vector, rows in order (deterministic).
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        for r in 0..self.n {
+            let (cols, vals) = self.row(r);
+            let mut acc = 0.0;
+            for (&c, &v) in cols.iter().zip(vals) {
+                acc += v * x[c];
+            }
+            y[r] = acc;
+        }
+    }
+}
+
+/// A validated mass matrix with what the solvers need: products and the `M⁻¹`-norm.
+#[derive(Debug)]
+pub(crate) enum MassOp<'a> {
+    Identity(usize),
+    Diagonal(&'a [f64]),
+    Sparse(Csr<'a>, Box<crate::factor::Factorization>),
+}
+
+impl<'a> MassOp<'a> {
+    pub fn new(mass: &Mass<'a>, n: usize) -> Result<MassOp<'a>, EigenError> {
+        match mass {
+            Mass::Identity => Ok(MassOp::Identity(n)),
+            Mass::Diagonal(d) => {
+                if d.len() != n {
+                    return Err(EigenError::DimensionMismatch {
+                        what: "diagonal mass length",
+                        expected: n,
+                        found: d.len(),
+                    });
+                }
+                if let Some(i) = d
+                    .iter()
+                    .position(|&m| m.is_nan() || m <= 0.0 || m.is_infinite())
+                {
+                    return Err(EigenError::InvalidInput(format!(
+                        "mass entry v{i} = {} is not positive and finite",
+                        d[i]
+                    )));
+                }
+                Ok(MassOp::Diagonal(d))
+            }
+            Mass::Sparse(m) => {
+                let csr = Csr::new(*m, "sparse mass")?;
+                if csr.n != n {
+                    return Err(EigenError::DimensionMismatch {
+                        what: "sparse mass dimension",
+                        expected: n,
+                        found: csr.n,
+                    });
+                }
+                let sym = crate::factor::Symbolic::analyze(m.view())?;
+                let fac =
+                    crate::factor::Factorization::new(&sym, m.view()).map_err(|e| match e {
+                        EigenError::Factorization { pivot, reason } => EigenError::Factorization {
+                            pivot,
+                            reason: format!("the sparse mass is not positive definite ({reason})"),
+                        },
+                        other => other,
+                    })?;
+                Ok(MassOp::Sparse(csr, Box::new(fac)))
+            }
+        }
+    }
+
+    pub fn trace(&self) -> f64 {
+        match self {
+            MassOp::Identity(n) => *n as f64,
+            MassOp::Diagonal(d) => d.iter().sum(),
+            MassOp::Sparse(c, _) => c.trace(),
+        }
+    }
+
+    /// `y = M x`.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        match self {
+            MassOp::Identity(_) => y.copy_from_slice(x),
+            MassOp::Diagonal(d) => {
+                for ((yi, xi), di) in y.iter_mut().zip(x).zip(d.iter()) {
+                    *yi = di * xi;
+                }
+            }
+            MassOp::Sparse(c, _) => c.mul_vec(x, y),
+        }
+    }
+
+    /// `‖r‖_{M⁻¹} = sqrt(rᵀ M⁻¹ r)`.
+    pub fn inv_norm(&self, r: &[f64]) -> f64 {
+        match self {
+            MassOp::Identity(_) => r.iter().map(|v| v * v).sum::<f64>().sqrt(),
+            MassOp::Diagonal(d) => r
+                .iter()
+                .zip(d.iter())
+                .map(|(v, m)| v * v / m)
+                .sum::<f64>()
+                .sqrt(),
+            MassOp::Sparse(_, f) => {
+                let mut b = Block::from_col_major(r.len(), 1, r.to_vec()).expect("length is n");
+                f.solve_in_place(&mut b);
+                r.iter()
+                    .zip(b.col(0))
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>()
+                    .max(0.0)
+                    .sqrt()
+            }
+        }
+    }
+}
