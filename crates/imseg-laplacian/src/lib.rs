@@ -27,8 +27,8 @@
 //! is what `imseg-lanczos` consumes; because the matrices are symmetric, the same three arrays
 //! read as CSC describe the same matrix. The pattern is the mesh's: `nnz = #V + 2#E` on every
 //! mesh (closed or not), each edge stored even when its weight is exactly zero, so `L`, `D − A`
-//! and [`paper_operator`] share one pattern and can be combined array-wise (`L − σM` only
-//! touches the diagonal).
+//! and [`paper_operator`] share one pattern and can be combined array-wise
+//! ([`shifted_stiffness`], `L − σM`, only touches the diagonal).
 //!
 //! # Degenerate triangles
 //!
@@ -68,6 +68,7 @@ mod mass;
 mod operators;
 mod paper;
 mod pattern;
+mod shift;
 mod validate;
 
 pub use combinatorial::combinatorial_laplacian;
@@ -77,6 +78,7 @@ pub use error::LaplacianError;
 pub use mass::{MassKind, diagonal_csr, mass_matrix, mass_matrix_csr, mass_matrix_with};
 pub use operators::{Operators, mesh_operators, operators};
 pub use paper::paper_operator;
+pub use shift::shifted_stiffness;
 pub use validate::{max_asymmetry, max_row_sum};
 
 // Compile and run the README's example with the doctests.

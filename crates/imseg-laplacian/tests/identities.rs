@@ -7,7 +7,7 @@ use imseg_halfedge::{FaceId, HalfedgeMesh, VertexId};
 use imseg_laplacian::{
     LaplacianConfig, LaplacianError, MassKind, combinatorial_laplacian, cotan_laplacian,
     cotan_laplacian_with, mass_matrix, mass_matrix_csr, mass_matrix_with, max_asymmetry,
-    max_row_sum, mesh_operators, operators, paper_operator,
+    max_row_sum, mesh_operators, operators, paper_operator, shifted_stiffness,
 };
 use meshes::{
     Mesh, SplitMix, grid, icosphere, n_edges, octahedron, perturb, surface_area, tetrahedron, torus,
@@ -606,4 +606,25 @@ fn random_soups_never_produce_non_finite_values() {
         let g = combinatorial_laplacian(nv, &t).unwrap();
         assert_eq!(max_row_sum(&g), 0.0);
     }
+}
+
+#[test]
+fn shifted_stiffness_changes_only_the_diagonal() {
+    let (p, t) = grid(5, 4, 1.0, 1.0, 0.2, 8);
+    let l = cotan_laplacian(&p, &t).unwrap();
+    let m = mass_matrix(&p, &t, MassKind::Voronoi).unwrap();
+    let sigma = -0.75;
+    let a = shifted_stiffness(&l, &m, sigma);
+    assert_eq!(a.indices(), l.indices());
+    assert_eq!(a.indptr(), l.indptr());
+    for i in 0..p.len() {
+        for j in 0..p.len() {
+            let want =
+                l.get(i, j).copied().unwrap_or(0.0) - if i == j { sigma * m[i] } else { 0.0 };
+            assert_eq!(a.get(i, j).copied().unwrap_or(0.0), want);
+        }
+    }
+    // σ < 0 makes A positive definite: xᵀAx = xᵀLx + |σ| xᵀMx > 0 for x = 1.
+    let ones = vec![1.0; p.len()];
+    assert!(quad_form(&a, &ones) > 0.0);
 }
