@@ -628,3 +628,52 @@ fn shifted_stiffness_changes_only_the_diagonal() {
     let ones = vec![1.0; p.len()];
     assert!(quad_form(&a, &ones) > 0.0);
 }
+
+/// Identities that must hold on any clean mesh, checked on real scans.
+fn check_real_mesh(name: &str, soup: &imseg_halfedge::TriangleSoup) {
+    let cleaned = imseg_halfedge::clean(soup, &imseg_halfedge::CleanConfig::default())
+        .unwrap_or_else(|e| panic!("{name}: clean failed: {e}"));
+    let mesh = (cleaned.soup.positions, cleaned.soup.triangles);
+    let ops = operators(
+        &mesh.0,
+        &mesh.1,
+        MassKind::Voronoi,
+        &LaplacianConfig::default(),
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let l = &ops.stiffness;
+    assert_eq!(max_asymmetry(l), 0.0, "{name}");
+    assert!(max_row_sum(l) <= 1e-12 * max_abs_diag(l), "{name}");
+    assert_eq!(l.nnz(), mesh.0.len() + 2 * n_edges(&mesh.1), "{name}");
+    let area = surface_area(&mesh);
+    if ops.report.mollify_delta == 0.0 {
+        assert_close(ops.mass.iter().sum(), area, 0.0, 1e-11, name);
+        let energy: f64 = (0..3)
+            .map(|d| quad_form(l, &mesh.0.iter().map(|q| q[d]).collect::<Vec<_>>()))
+            .sum();
+        assert_close(energy, 2.0 * area, 0.0, 1e-10, name);
+    }
+    eprintln!("{name}: {} vertices, {:?}", mesh.0.len(), ops.report);
+}
+
+#[test]
+fn real_meshes_satisfy_the_identities() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let bundled = std::path::Path::new(root).join("data/cat.obj");
+    let soup = imseg_halfedge::io::read_path(&bundled).unwrap();
+    check_real_mesh("bundled cat", &soup);
+    let shared = std::path::Path::new(root).join("../shared/data");
+    for rel in [
+        "keenan_crane/spot/spot_triangulated.obj",
+        "keenan_crane/bob/bob_tri.obj",
+        "odedstein_meshes/bunny/bunny_hr.obj.gz",
+    ] {
+        let path = shared.join(rel);
+        if !path.exists() {
+            eprintln!("skipping {}: not found", path.display());
+            continue;
+        }
+        let soup = imseg_halfedge::io::read_path(&path).unwrap();
+        check_real_mesh(rel, &soup);
+    }
+}
