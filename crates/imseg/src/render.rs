@@ -466,11 +466,10 @@ impl Frame {
             .fold(0.0, f64::max)
             .sqrt();
         let fit = 0.5 * view_w.min(view_h) as f64 * (1.0 - 2.0 * MARGIN);
-        let scale = if radius > 0.0 && radius.is_finite() {
-            fit / radius
-        } else {
-            1.0
-        };
+        // A single point (or an overflow for subnormal extents) gets unit scale.
+        let scale = Some(fit / radius)
+            .filter(|s| radius > 0.0 && s.is_finite())
+            .unwrap_or(1.0);
         Self {
             centre,
             scale,
@@ -1159,6 +1158,24 @@ mod tests {
             &o,
         );
         assert!(pixels(&img).all(|p| p == o.background));
+        // A triangle with a non-finite vertex is skipped, the others are drawn.
+        let pos = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [f64::NAN, 0.0, 0.0],
+        ];
+        // One sample per pixel: every pixel is background or exactly one face's colour.
+        let o1 = options(50, 40, 1, 1);
+        let img = render(
+            &pos,
+            &[[0, 1, 3], [0, 1, 2]],
+            &[[9, 9, 9], [200, 0, 0]],
+            None,
+            &o1,
+        );
+        assert!(pixels(&img).all(|p| p == o.background || (p[1] == 0 && p[2] == 0)));
+        assert!(pixels(&img).any(|p| p[0] > 100));
         // A sphere leaves the corners of every view empty.
         let (pos, tris) = uv_sphere(24, 12);
         let img = render(&pos, &tris, &vec![[255, 0, 0]; tris.len()], None, &o);
