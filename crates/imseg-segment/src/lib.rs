@@ -23,4 +23,15 @@ pub mod labels;
 pub mod matching;
 pub mod metrics;
 
+pub mod band;
+pub mod embedding;
+pub mod pipeline;
+mod pipeline_error;
+pub mod refine;
+pub mod reorder;
+pub mod timing;
+
+pub use band::{Band, BandConfig, Operator, compute_band};
 pub use error::SegmentError;
+pub use pipeline::{KChoice, Level, SegmentConfig, Segmentation, input_face_labels, segment};
+pub use pipeline_error::PipelineError;

@@ -1,2 +1,35 @@
-//! The `imseg` command line.
-fn main() {}
+//! The `imseg` command line: segment triangle meshes into parts with Laplace–Beltrami
+//! eigenfunctions (de Goes, Goldenstein, Velho, "Intrinsic Mesh Segmentation").
+//!
+//! Only this crate prints, draws progress bars and decides exit codes:
+//! 0 success, 1 runtime failure, 2 usage or input error.
+
+mod cli;
+mod commands;
+mod failure;
+mod load;
+mod output;
+mod plot;
+mod progress;
+mod render;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use crate::failure::Failure;
+
+fn main() -> ExitCode {
+    let cli = cli::Cli::parse();
+    match commands::run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(e)) => {
+            eprintln!("imseg: error: {e:#}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Runtime(e)) => {
+            eprintln!("imseg: failed: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,206 @@
+//! The band: the lowest eigenvalues of the Laplace–Beltrami operator, on a decimated proxy for
+//! large meshes (paper Sec. 2.2 and 4.2: "the initial band of the spectrum is preserved after
+//! successive decimations").
+
+use std::time::Instant;
+
+use imseg_decimate::{DecimateConfig, Decimation, Decimator, Target, decimate_triangles};
+use imseg_lanczos::{Eigenpairs, LanczosConfig, Mass, lanczos};
+use imseg_laplacian::{
+    MassKind, combinatorial_laplacian, cotan_laplacian, mass_matrix, paper_operator,
+};
+
+use crate::pipeline_error::PipelineError;
+use crate::timing::Timings;
+
+/// Which operator's spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Operator {
+    /// The generalized problem `L x = λ M x` (cotangent stiffness, lumped mass): the pipeline's.
+    #[default]
+    Generalized,
+    /// The paper's `0.5 (M⁻¹L + (M⁻¹L)ᵀ)` with the identity as mass: an approximation of the
+    /// generalized problem, kept to reproduce the paper.
+    Paper,
+    /// The combinatorial graph Laplacian `D − A` with the identity as mass (paper Figure 2).
+    Combinatorial,
+}
+
+/// Options of [`compute_band`].
+///
+/// `Default`: 40 eigenvalues, mixed-Voronoi mass, the generalized operator, a 2000-vertex QEM
+/// proxy for meshes above 3000 vertices (the paper's settings), Lanczos defaults.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct BandConfig {
+    /// Number of eigenvalues in the band (clamped to the vertex count of the solved mesh).
+    pub n_eigen: usize,
+    /// Mass matrix of the generalized operator.
+    pub mass: MassKind,
+    /// Which operator.
+    pub operator: Operator,
+    /// Vertex count of the proxy.
+    pub proxy_vertices: usize,
+    /// Meshes with more vertices than this are decimated to the proxy.
+    pub proxy_threshold: usize,
+    /// Never decimate: solve on the mesh itself.
+    pub force_full: bool,
+    /// Decimation backend.
+    pub decimator: Decimator,
+    /// Eigen-solver options.
+    pub lanczos: LanczosConfig,
+}
+
+impl Default for BandConfig {
+    fn default() -> Self {
+        Self {
+            n_eigen: 40,
+            mass: MassKind::Voronoi,
+            operator: Operator::Generalized,
+            proxy_vertices: 2000,
+            proxy_threshold: 3000,
+            force_full: false,
+            decimator: Decimator::Qem,
+            lanczos: LanczosConfig::default(),
+        }
+    }
+}
+
+impl BandConfig {
+    /// Whether a mesh of `n_vertices` is decimated before the band is computed.
+    #[must_use]
+    pub fn uses_proxy(&self, n_vertices: usize) -> bool {
+        !self.force_full && n_vertices > self.proxy_threshold && self.proxy_vertices < n_vertices
+    }
+}
+
+/// The band with everything needed to go back to the full mesh.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct Band {
+    /// The eigenpairs on the solved mesh (the proxy, or the mesh itself), ascending, with the
+    /// M-orthonormal eigenvectors (#V_solved by n) and per-pair residuals.
+    pub pairs: Eigenpairs,
+    /// The proxy with its prolongation to the full mesh, when one was used.
+    pub proxy: Option<Decimation>,
+    /// Vertices of the mesh the band was solved on.
+    pub solved_vertices: usize,
+    /// Wall time of each stage, in seconds.
+    pub timings: Timings,
+}
+
+impl Band {
+    /// The eigenvalues, ascending.
+    #[must_use]
+    pub fn eigenvalues(&self) -> &[f64] {
+        &self.pairs.eigenvalues
+    }
+}
+
+/// Computes the band of the mesh `triangles` over `positions` (a clean, oriented manifold; see
+/// `imseg_halfedge::clean`).
+///
+/// # Errors
+/// [`PipelineError`] naming the stage: decimation, Laplacian assembly (degenerate input) or
+/// the eigen-solve.
+pub fn compute_band(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    config: &BandConfig,
+) -> Result<Band, PipelineError> {
+    let mut timings = Timings::default();
+    let proxy = if config.uses_proxy(positions.len()) {
+        let t = Instant::now();
+        let mut dc = DecimateConfig::with_target(Target::Vertices(config.proxy_vertices));
+        dc.decimator = config.decimator;
+        let d = decimate_triangles(triangles, positions, &dc)?;
+        timings.push("decimate", t);
+        Some(d)
+    } else {
+        None
+    };
+    let (p, t, which) = match &proxy {
+        Some(d) => (&d.positions[..], &d.triangles[..], "proxy"),
+        None => (positions, triangles, "full"),
+    };
+    let pairs = solve_band(p, t, config, which, &mut timings)?;
+    Ok(Band {
+        pairs,
+        solved_vertices: p.len(),
+        proxy,
+        timings,
+    })
+}
+
+/// The band of one mesh as it is (no decimation, whatever `config` says about proxies):
+/// assembles the operator of `config.operator` and solves for the lowest eigenpairs. Stage
+/// times are appended to `timings`. Used by the band-preservation study, which decimates
+/// itself to several levels.
+///
+/// # Errors
+/// As [`compute_band`], without decimation.
+pub fn band_on_mesh(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    config: &BandConfig,
+    timings: &mut Timings,
+) -> Result<Eigenpairs, PipelineError> {
+    solve_band(positions, triangles, config, "full", timings)
+}
+
+/// Assembles the operator of `config.operator` on one mesh and solves for the band.
+fn solve_band(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    config: &BandConfig,
+    which: &'static str,
+    timings: &mut Timings,
+) -> Result<Eigenpairs, PipelineError> {
+    let t = Instant::now();
+    let lap = |source| PipelineError::Laplacian {
+        mesh: which,
+        source,
+    };
+    let nev = config.n_eigen.min(positions.len());
+    if nev == 0 {
+        return Err(PipelineError::InvalidOption(
+            "the band must hold at least one eigenvalue".into(),
+        ));
+    }
+    let solve = |l: &sprs::CsMat<f64>, mass: Mass<'_>| {
+        lanczos(l.view(), &mass, nev, &config.lanczos).map_err(|source| PipelineError::Eigen {
+            mesh: which,
+            source,
+        })
+    };
+    let pairs = match config.operator {
+        Operator::Generalized => {
+            let l = cotan_laplacian(positions, triangles).map_err(lap)?;
+            let m = mass_matrix(positions, triangles, config.mass).map_err(lap)?;
+            timings.push("laplacian", t);
+            let t = Instant::now();
+            let pairs = solve(&l, Mass::Diagonal(&m))?;
+            timings.push("band", t);
+            pairs
+        }
+        Operator::Paper => {
+            let l = cotan_laplacian(positions, triangles).map_err(lap)?;
+            let m = mass_matrix(positions, triangles, config.mass).map_err(lap)?;
+            let s = paper_operator(&l, &m);
+            timings.push("laplacian", t);
+            let t = Instant::now();
+            let pairs = solve(&s, Mass::Identity)?;
+            timings.push("band", t);
+            pairs
+        }
+        Operator::Combinatorial => {
+            let l = combinatorial_laplacian(positions.len(), triangles).map_err(lap)?;
+            timings.push("laplacian", t);
+            let t = Instant::now();
+            let pairs = solve(&l, Mass::Identity)?;
+            timings.push("band", t);
+            pairs
+        }
+    };
+    Ok(pairs)
+}

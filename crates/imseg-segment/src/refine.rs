@@ -1,0 +1,203 @@
+//! Full-resolution eigenvectors from the proxy's: prolongate, then refine by subspace iteration
+//! (the design's "inverse-iteration solve seeded by coarse eigenvectors prolongated to the fine
+//! mesh"; a two-level form of Nasikun & Hildebrandt's hierarchical subspace iteration, 2022).
+//!
+//! The coarse eigenvectors, carried to the fine mesh by the decimation's prolongation `P`, span
+//! nearly the fine low eigenspace, so a few block inverse iterations `X ← (L − σM)⁻¹ M X` with
+//! Rayleigh–Ritz converge where a cold start would need a full Krylov solve. One Cholesky
+//! factorization of `L − σM` serves every iteration and, when refinement fails, the fallback.
+
+use std::time::Instant;
+
+use imseg_lanczos::{
+    Block, EigenError, Eigenpairs, Factorization, LanczosConfig, Mass, SubspaceConfig, Symbolic,
+    lanczos_with_factorization, shifted, subspace_iteration,
+};
+use serde::Serialize;
+use sprs::CsMat;
+
+use crate::pipeline_error::PipelineError;
+use crate::timing::Timings;
+
+/// Options of [`refine`].
+///
+/// `Default`: tolerance `1e-6`, at most 50 iterations, guard vectors `max(4, k/2)`.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct RefineConfig {
+    /// Residual tolerance of every wanted pair (see `imseg_lanczos::residuals`).
+    pub tol: f64,
+    /// Iteration cap of the subspace iteration before falling back to Lanczos.
+    pub max_iterations: usize,
+    /// Extra vectors beyond the `k` wanted ones; `None` = `max(4, k/2)`. More guard vectors
+    /// make the convergence rate `λ_k / λ_{p+1}` better at a higher cost per iteration.
+    pub guard: Option<usize>,
+}
+
+impl Default for RefineConfig {
+    fn default() -> Self {
+        Self {
+            tol: 1e-6,
+            max_iterations: 50,
+            guard: None,
+        }
+    }
+}
+
+/// What the refinement did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RefineReport {
+    /// Wanted pairs.
+    pub k: usize,
+    /// Block width `p = k + guard` (limited by the proxy band).
+    pub block: usize,
+    /// The shift σ of the factorization.
+    pub sigma: f64,
+    /// Subspace iterations run.
+    pub iterations: usize,
+    /// Largest residual among the wanted pairs after each iteration (entry 0: the prolongated
+    /// start block).
+    pub residual_history: Vec<f64>,
+    /// Whether refinement failed and the result comes from shift-invert Lanczos on the full mesh.
+    pub fell_back_to_lanczos: bool,
+}
+
+/// The fine eigenpairs with their report.
+#[derive(Debug, Clone)]
+pub struct Refined {
+    /// The `k` lowest eigenpairs of the fine pencil, ascending, M-orthonormal.
+    pub pairs: Eigenpairs,
+    /// Diagnostics.
+    pub report: RefineReport,
+}
+
+/// Refines the first `k` eigenvectors of the fine pencil `(l, mass)` from coarse eigenvectors
+/// `coarse` (#V_coarse by ≥ k, ascending `coarse_values`) and the prolongation `p`
+/// (#V_fine by #V_coarse).
+///
+/// # Errors
+/// [`PipelineError::Eigen`] when the factorization fails or neither the subspace iteration nor
+/// the Lanczos fallback converges; [`PipelineError::InvalidOption`] for `k` above the coarse
+/// band.
+pub fn refine(
+    l: &CsMat<f64>,
+    mass: &[f64],
+    p: &CsMat<f64>,
+    coarse: &Block,
+    coarse_values: &[f64],
+    k: usize,
+    config: &RefineConfig,
+    timings: &mut Timings,
+) -> Result<Refined, PipelineError> {
+    let eig = |source| PipelineError::Eigen {
+        mesh: "full",
+        source,
+    };
+    if k == 0 || k > coarse.n_cols() {
+        return Err(PipelineError::InvalidOption(format!(
+            "cannot refine {k} eigenvectors from a band of {}",
+            coarse.n_cols()
+        )));
+    }
+    let n_fine = l.rows();
+    let guard = config.guard.unwrap_or_else(|| (k / 2).max(4));
+    let width = (k + guard).min(coarse.n_cols()).min(n_fine);
+
+    let t = Instant::now();
+    let x0 = prolongate(p, coarse, width);
+    timings.push("prolongate", t);
+
+    // σ a little below the spectrum, on the scale of the band: the convergence rate of pair i is
+    // (λ_i − σ)/(λ_{p+1} − σ), so σ near 0 costs nothing, and a fraction of the first nonzero
+    // eigenvalue keeps L − σM well conditioned.
+    let t = Instant::now();
+    let scale = coarse_values
+        .iter()
+        .copied()
+        .find(|&v| {
+            v > 1e-8
+                * coarse_values
+                    .last()
+                    .copied()
+                    .unwrap_or(1.0)
+                    .abs()
+                    .max(1e-300)
+        })
+        .unwrap_or(1.0);
+    let sigma = -0.05 * scale;
+    let mass_op = Mass::Diagonal(mass);
+    let a = shifted(l.view(), &mass_op, sigma).map_err(eig)?;
+    let symbolic = Symbolic::analyze(a.view()).map_err(eig)?;
+    let factor = Factorization::new_with_fallback(&symbolic, a.view()).map_err(eig)?;
+    timings.push("factorize", t);
+
+    let t = Instant::now();
+    let mut sc = SubspaceConfig::default();
+    sc.tol = config.tol;
+    sc.max_iterations = config.max_iterations;
+    let result = subspace_iteration(l.view(), &mass_op, &factor, &x0, k, &sc);
+    timings.push("refine", t);
+    match result {
+        Ok(pairs) => {
+            let report = RefineReport {
+                k,
+                block: width,
+                sigma,
+                iterations: pairs.stats.iterations,
+                residual_history: pairs.stats.residual_history.clone(),
+                fell_back_to_lanczos: false,
+            };
+            Ok(Refined {
+                pairs: truncate(pairs, k),
+                report,
+            })
+        }
+        Err(EigenError::NotConverged { partial, .. }) => {
+            let t = Instant::now();
+            let mut lc = LanczosConfig::default();
+            lc.tol = config.tol;
+            let pairs =
+                lanczos_with_factorization(l.view(), &mass_op, &factor, k, &lc).map_err(eig)?;
+            timings.push("lanczos_fallback", t);
+            let report = RefineReport {
+                k,
+                block: width,
+                sigma,
+                iterations: partial.stats.iterations,
+                residual_history: partial.stats.residual_history.clone(),
+                fell_back_to_lanczos: true,
+            };
+            Ok(Refined {
+                pairs: truncate(pairs, k),
+                report,
+            })
+        }
+        Err(e) => Err(eig(e)),
+    }
+}
+
+/// `P · coarse[:, 0..width]`, #V_fine by width.
+#[must_use]
+pub fn prolongate(p: &CsMat<f64>, coarse: &Block, width: usize) -> Block {
+    let n_fine = p.rows();
+    let mut x = Block::zeros(n_fine, width);
+    for j in 0..width {
+        let src = coarse.col(j);
+        let dst = x.col_mut(j);
+        for (i, row) in p.outer_iterator().enumerate() {
+            dst[i] = row.iter().map(|(c, &w)| w * src[c]).sum();
+        }
+    }
+    x
+}
+
+/// Keeps the first `k` pairs.
+fn truncate(mut pairs: Eigenpairs, k: usize) -> Eigenpairs {
+    if pairs.eigenvalues.len() > k {
+        pairs.eigenvalues.truncate(k);
+        pairs.residuals.truncate(k);
+        pairs.eigenvectors = pairs.eigenvectors.columns(0, k);
+        pairs.n_converged = pairs.n_converged.min(k);
+    }
+    pairs
+}

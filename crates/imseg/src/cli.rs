@@ -1,0 +1,280 @@
+//! Command-line arguments. Every flag named by an issue keeps exactly that name.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Segment triangle meshes into meaningful parts with the eigenfunctions of the
+/// Laplace–Beltrami operator (de Goes, Goldenstein, Velho: "Intrinsic Mesh Segmentation").
+///
+/// Exit codes: 0 success, 1 runtime failure, 2 usage or input error (the message names the
+/// file and the line or element that is wrong). Progress bars go to stderr and are hidden when
+/// stderr is not a terminal; reports go to stdout.
+#[derive(Debug, Parser)]
+#[command(name = "imseg", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Mesh statistics: counts, components, boundary loops, genus, manifoldness, bounding box,
+    /// surface area, and what cleaning repaired.
+    Info(InfoArgs),
+    /// The band: the lowest eigenvalues of the Laplace–Beltrami operator (L x = λ M x), their
+    /// gaps and residuals. Meshes above --proxy-threshold vertices are decimated to a
+    /// --proxy-vertex proxy first, as in the paper; --full solves on the mesh itself.
+    Spectrum(SpectrumArgs),
+    /// Band-preservation study (the paper's Figure 3): the band at several decimation levels,
+    /// the relative deviation from the finest level, CSV and an SVG plot.
+    Band(BandArgs),
+    /// Segment a mesh (the paper's Algorithm 1 on a multiresolution solver). Without a mesh
+    /// argument, segments the bundled cat (data/cat.obj) into a fresh folder named on stderr.
+    Segment(SegmentArgs),
+    /// Draw a mesh coloured by a segmentation into a PNG (software z-buffer, several views).
+    Render(RenderArgs),
+}
+
+/// The axis drawn upwards in pictures.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum UpArg {
+    /// +x up.
+    X,
+    /// +y up (most OBJ files).
+    Y,
+    /// +z up (the Princeton benchmark's models).
+    Z,
+}
+
+/// Picture options shared by `render` and `segment --png`.
+#[derive(Debug, Args, Clone)]
+pub struct PictureArgs {
+    /// Number of views side by side, 360/N degrees apart around the up axis.
+    #[arg(long, default_value_t = 3)]
+    pub views: u32,
+    /// Size of each view in pixels (square).
+    #[arg(long, default_value_t = 1024)]
+    pub size: u32,
+    /// The model axis drawn upwards.
+    #[arg(long, value_enum, default_value_t = UpArg::Y)]
+    pub up: UpArg,
+    /// Do not draw dark lines on segment boundaries.
+    #[arg(long)]
+    pub no_boundaries: bool,
+}
+
+/// `imseg render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The mesh: .obj, .off or .ply, optionally .gz.
+    pub mesh: PathBuf,
+    /// Per-face labels (PSB .seg, one line per face of the mesh file). Without it the mesh is
+    /// drawn in one colour.
+    #[arg(long, value_name = "FILE.seg")]
+    pub seg: Option<PathBuf>,
+    /// The PNG to write.
+    #[arg(short = 'o', long = "output", value_name = "FILE.png")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub picture: PictureArgs,
+}
+
+/// How the input is read and cleaned.
+#[derive(Debug, Args, Clone, Default)]
+pub struct CleanArgs {
+    /// Weld vertices with exactly equal coordinates before building the mesh.
+    #[arg(long)]
+    pub weld: bool,
+    /// Refuse non-manifold edges and vertices with an error instead of splitting them.
+    #[arg(long)]
+    pub reject_non_manifold: bool,
+}
+
+/// `imseg info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// The mesh: .obj, .off or .ply, optionally gzip-compressed (.gz).
+    pub mesh: PathBuf,
+    /// Print one JSON object on stdout instead of the human report.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub clean: CleanArgs,
+}
+
+/// Mass matrix choice.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MassArg {
+    /// Mixed Voronoi areas (Meyer et al. 2003), as libigl's MASSMATRIX_TYPE_VORONOI.
+    Voronoi,
+    /// Barycentric lumped areas (area / 3 per corner).
+    Barycentric,
+}
+
+/// Operator choice.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum OperatorArg {
+    /// The generalized problem L x = λ M x (cotangent stiffness, lumped mass). The pipeline's.
+    Generalized,
+    /// The paper's symmetrized 0.5 (M⁻¹L + (M⁻¹L)ᵀ), an approximation kept for reproduction.
+    Paper,
+    /// The combinatorial graph Laplacian D − A (the paper's Figure 2 comparison).
+    Combinatorial,
+}
+
+/// Decimation backend.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum DecimatorArg {
+    /// Our Garland–Heckbert quadric edge collapse with the link condition and quality checks.
+    Qem,
+    /// meshoptimizer's simplifier; the prolongation is built by the same projection.
+    Meshopt,
+}
+
+/// Shared options of the band computation.
+#[derive(Debug, Args, Clone)]
+pub struct BandOptions {
+    /// Number of eigenvalues in the band.
+    #[arg(long, default_value_t = 40)]
+    pub band: usize,
+    /// Mass matrix.
+    #[arg(long, value_enum, default_value_t = MassArg::Voronoi)]
+    pub mass: MassArg,
+    /// Vertex count of the decimated proxy on which the band is computed.
+    #[arg(long, default_value_t = 2000)]
+    pub proxy: usize,
+    /// Meshes with more vertices than this are decimated to the proxy (the paper uses 3000).
+    #[arg(long, default_value_t = 3000)]
+    pub proxy_threshold: usize,
+    /// Compute the band on the full-resolution mesh, never on a proxy.
+    #[arg(long)]
+    pub full: bool,
+    /// Decimation backend for the proxy.
+    #[arg(long, value_enum, default_value_t = DecimatorArg::Qem)]
+    pub decimator: DecimatorArg,
+}
+
+/// `imseg spectrum`.
+#[derive(Debug, Args)]
+pub struct SpectrumArgs {
+    /// The mesh: .obj, .off or .ply, optionally .gz.
+    pub mesh: PathBuf,
+    #[command(flatten)]
+    pub band: BandOptions,
+    /// Which operator's spectrum.
+    #[arg(long, value_enum, default_value_t = OperatorArg::Generalized)]
+    pub operator: OperatorArg,
+    /// Print one JSON object on stdout instead of the human report.
+    #[arg(long)]
+    pub json: bool,
+    /// Write an SVG plot of the band with the large gaps marked (the paper's Figure 1).
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub clean: CleanArgs,
+}
+
+/// `imseg band`.
+#[derive(Debug, Args)]
+pub struct BandArgs {
+    /// The mesh: .obj, .off or .ply, optionally .gz.
+    pub mesh: PathBuf,
+    /// Decimation levels (vertex counts), comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "1000,2000,3000,4000")]
+    pub levels: Vec<usize>,
+    /// Number of eigenvalues in the band.
+    #[arg(long, default_value_t = 40)]
+    pub band: usize,
+    /// Mass matrix.
+    #[arg(long, value_enum, default_value_t = MassArg::Voronoi)]
+    pub mass: MassArg,
+    /// Also compute the band at full resolution; deviations are then taken from it.
+    #[arg(long)]
+    pub full: bool,
+    /// Decimation backend.
+    #[arg(long, value_enum, default_value_t = DecimatorArg::Qem)]
+    pub decimator: DecimatorArg,
+    /// Write the table (level, index, eigenvalue, relative deviation) as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write an SVG plot in the style of the paper's Figure 3.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of the human report.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub clean: CleanArgs,
+}
+
+/// Gap ranking rule for choosing k.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum GapRuleArg {
+    /// Our default ranking (documented in the imseg-segment README).
+    Default,
+    /// The paper's literal rule: the largest absolute gap λ_k − λ_{k−1}.
+    Absolute,
+    /// The largest relative gap (λ_k − λ_{k−1}) / λ_k with k ≥ 3 (the Python peer's default).
+    Relative,
+}
+
+/// Embedding choice.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum EmbeddingArg {
+    /// The paper's: vertex i ↦ (y₁(i), …, y_k(i)) with M-orthonormal eigenvectors.
+    Paper,
+    /// Drop the constant eigenvector and divide each other by √λ.
+    Scaled,
+}
+
+/// `imseg segment`.
+#[derive(Debug, Args)]
+pub struct SegmentArgs {
+    /// The mesh: .obj, .off or .ply, optionally .gz. Default: the bundled data/cat.obj, with
+    /// outputs in a fresh folder.
+    pub mesh: Option<PathBuf>,
+    /// Number of segments: a number, or `auto` for the best-ranked gap candidate in [2, 20].
+    #[arg(short = 'k', long = "k", default_value = "auto")]
+    pub k: String,
+    /// Segment at every gap candidate (the paper's hierarchy); needs --out.
+    #[arg(long)]
+    pub hierarchy: bool,
+    /// Output folder for --hierarchy (one .seg, and .ply with --ply, per level) and for the
+    /// default run.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Write per-face labels as a PSB .seg file.
+    #[arg(long, value_name = "FILE")]
+    pub seg: Option<PathBuf>,
+    /// Write a binary PLY with per-face colours and an integer `label` face property. With
+    /// --hierarchy, any value turns on one PLY per level in --out.
+    #[arg(long, value_name = "FILE")]
+    pub ply: Option<PathBuf>,
+    /// Write a PNG picture of the segmentation (several views side by side).
+    #[arg(long, value_name = "FILE.png")]
+    pub png: Option<PathBuf>,
+    #[command(flatten)]
+    pub picture: PictureArgs,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Reproduce the paper exactly: no island merging of the face labels.
+    #[arg(long)]
+    pub paper: bool,
+    #[command(flatten)]
+    pub band: BandOptions,
+    /// Gap ranking rule for -k auto and --hierarchy.
+    #[arg(long, value_enum, default_value_t = GapRuleArg::Default)]
+    pub gap_rule: GapRuleArg,
+    /// Embedding of the vertices.
+    #[arg(long, value_enum, default_value_t = EmbeddingArg::Paper)]
+    pub embedding: EmbeddingArg,
+    /// Residual tolerance of the full-resolution refinement.
+    #[arg(long, default_value_t = 1e-6)]
+    pub tol: f64,
+    #[command(flatten)]
+    pub clean: CleanArgs,
+}

@@ -1,0 +1,113 @@
+//! `imseg info`: what the mesh is and what cleaning did to it.
+
+use std::fmt::Write;
+
+use imseg_halfedge::geometry;
+use serde_json::json;
+
+use crate::cli::InfoArgs;
+use crate::commands::{print_json, print_text};
+use crate::failure::CmdResult;
+use crate::load::{Loaded, load};
+
+/// Runs `imseg info`.
+pub fn run(args: &InfoArgs) -> CmdResult {
+    let loaded = load(&args.mesh, &args.clean)?;
+    let summary = summarize(&loaded);
+    if args.json {
+        print_json(&summary);
+    } else {
+        print_text(&human(&summary));
+    }
+    Ok(())
+}
+
+/// All facts as one JSON object (the human report is rendered from it, so both agree).
+pub fn summarize(l: &Loaded) -> serde_json::Value {
+    let mesh = &l.mesh;
+    let positions = &l.soup.positions;
+    let triangles = &l.soup.triangles;
+    let comps = mesh.components();
+    let chi = mesh.euler_characteristic();
+    let genus = mesh.genus();
+    let loops = mesh.boundary_loops();
+    let (lo, hi) = geometry::bounding_box(positions);
+    let r = &l.report;
+    json!({
+        "file": l.path.display().to_string(),
+        "input": { "vertices": l.input_vertices, "faces": l.input_faces },
+        "vertices": mesh.n_vertices(),
+        "edges": mesh.n_edges(),
+        "faces": mesh.n_faces(),
+        "components": comps.n,
+        "boundary_loops": loops.len(),
+        "closed": mesh.is_closed(),
+        "euler_characteristic": chi,
+        "genus": genus,
+        "manifold_input": r.non_manifold_edges_split == 0 && r.non_manifold_vertices_split == 0,
+        "bounding_box": { "min": lo, "max": hi },
+        "bounding_box_diagonal": geometry::bbox_diagonal(positions),
+        "surface_area": geometry::surface_area(positions, triangles),
+        "cleaning": {
+            "welded_vertices": r.welded_vertices,
+            "repeated_index_faces": r.repeated_index_faces,
+            "zero_area_faces": r.zero_area_faces,
+            "duplicate_faces": r.duplicate_faces,
+            "unreferenced_vertices": r.unreferenced_vertices,
+            "non_manifold_edges_split": r.non_manifold_edges_split,
+            "non_manifold_vertices_split": r.non_manifold_vertices_split,
+            "faces_flipped": r.faces_flipped,
+        },
+    })
+}
+
+fn human(s: &serde_json::Value) -> String {
+    let mut out = String::new();
+    let g = |k: &str| s[k].to_string();
+    let _ = writeln!(out, "{}", s["file"].as_str().unwrap_or(""));
+    let _ = writeln!(
+        out,
+        "  vertices {}  edges {}  faces {}   (read: {} vertices, {} faces)",
+        g("vertices"),
+        g("edges"),
+        g("faces"),
+        s["input"]["vertices"],
+        s["input"]["faces"]
+    );
+    let _ = writeln!(
+        out,
+        "  components {}  boundary loops {}  closed {}  genus per component {}  χ {}",
+        g("components"),
+        g("boundary_loops"),
+        g("closed"),
+        g("genus"),
+        g("euler_characteristic")
+    );
+    let _ = writeln!(
+        out,
+        "  manifold as read {}  surface area {:.6e}  bbox diagonal {:.6e}",
+        g("manifold_input"),
+        s["surface_area"].as_f64().unwrap_or(f64::NAN),
+        s["bounding_box_diagonal"].as_f64().unwrap_or(f64::NAN)
+    );
+    let _ = writeln!(
+        out,
+        "  bounding box {} .. {}",
+        s["bounding_box"]["min"], s["bounding_box"]["max"]
+    );
+    let repairs: Vec<String> = s["cleaning"]
+        .as_object()
+        .map(|m| {
+            m.iter()
+                .filter(|(_, v)| v.as_u64().unwrap_or(0) > 0)
+                .map(|(k, v)| format!("{} {}", k.replace('_', " "), v))
+                .collect()
+        })
+        .unwrap_or_default();
+    if repairs.is_empty() {
+        let _ = writeln!(out, "  cleaning: nothing to repair");
+    } else {
+        let _ = writeln!(out, "  cleaning: {}", repairs.join(", "));
+    }
+    out
+}

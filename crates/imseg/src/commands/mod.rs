@@ -1,0 +1,49 @@
+//! One file per subcommand; `run` dispatches.
+
+mod band;
+mod info;
+mod options;
+mod render;
+mod segment;
+mod spectrum;
+
+use std::path::Path;
+
+use imseg_segment::PipelineError;
+
+use crate::cli::{Cli, Command};
+use crate::failure::{CmdResult, Failure};
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> CmdResult {
+    match cli.command {
+        Command::Info(args) => info::run(&args),
+        Command::Spectrum(args) => spectrum::run(&args),
+        Command::Band(args) => band::run(&args),
+        Command::Segment(args) => segment::run(&args),
+        Command::Render(args) => render::run(&args),
+    }
+}
+
+/// A pipeline error as an input or runtime failure, naming the mesh file.
+pub fn pipeline_failure(e: PipelineError, mesh: &Path) -> Failure {
+    let input = e.is_input_error();
+    let e = anyhow::Error::new(e).context(mesh.display().to_string());
+    if input {
+        Failure::Input(e)
+    } else {
+        Failure::Runtime(e)
+    }
+}
+
+/// Prints a JSON value as one line on stdout.
+#[allow(clippy::print_stdout)]
+pub fn print_json(value: &serde_json::Value) {
+    println!("{value}");
+}
+
+/// Prints human report text on stdout.
+#[allow(clippy::print_stdout)]
+pub fn print_text(text: &str) {
+    print!("{text}");
+}

@@ -1,0 +1,45 @@
+//! Translating command-line options into the library's configuration structs.
+
+use imseg_decimate::Decimator;
+use imseg_laplacian::MassKind;
+use imseg_segment::BandConfig;
+use imseg_segment::band::Operator;
+
+use crate::cli::{BandOptions, DecimatorArg, MassArg, OperatorArg};
+
+/// The mass kind a flag names.
+pub fn mass(m: MassArg) -> MassKind {
+    match m {
+        MassArg::Voronoi => MassKind::Voronoi,
+        MassArg::Barycentric => MassKind::Barycentric,
+    }
+}
+
+/// The decimator a flag names.
+pub fn decimator(d: DecimatorArg) -> Decimator {
+    match d {
+        DecimatorArg::Qem => Decimator::Qem,
+        DecimatorArg::Meshopt => Decimator::Meshopt,
+    }
+}
+
+/// The operator a flag names.
+pub fn operator(o: OperatorArg) -> Operator {
+    match o {
+        OperatorArg::Generalized => Operator::Generalized,
+        OperatorArg::Paper => Operator::Paper,
+        OperatorArg::Combinatorial => Operator::Combinatorial,
+    }
+}
+
+/// The band configuration of the shared band flags.
+pub fn band_config(b: &BandOptions) -> BandConfig {
+    let mut c = BandConfig::default();
+    c.n_eigen = b.band;
+    c.mass = mass(b.mass);
+    c.proxy_vertices = b.proxy;
+    c.proxy_threshold = b.proxy_threshold;
+    c.force_full = b.full;
+    c.decimator = decimator(b.decimator);
+    c
+}

@@ -1,0 +1,372 @@
+//! `imseg segment`: the whole method, with files for the labels, a coloured PLY and a report.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use imseg_halfedge::io::{PlyOptions, write_ply, write_seg};
+use imseg_segment::embedding::EmbeddingKind;
+use imseg_segment::gaps::GapRule;
+use imseg_segment::{KChoice, Level, SegmentConfig, Segmentation, input_face_labels, segment};
+use serde_json::json;
+
+use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
+use crate::commands::options::band_config;
+use crate::commands::render::{check_picture, write_picture};
+use crate::commands::{pipeline_failure, print_json, print_text};
+use crate::failure::{Classify, CmdResult, input};
+use crate::load::{Loaded, load};
+use crate::output::Guard;
+use crate::progress;
+use crate::render::label_colors;
+
+/// Where the outputs go.
+struct Outputs {
+    seg: Option<PathBuf>,
+    ply: Option<PathBuf>,
+    json_file: Option<PathBuf>,
+    png: Option<PathBuf>,
+    /// Folder of the hierarchy levels.
+    out_dir: Option<PathBuf>,
+}
+
+/// Runs `imseg segment`.
+pub fn run(args: &SegmentArgs) -> CmdResult {
+    let (mesh_path, outputs, default_run) = resolve_outputs(args)?;
+    let guard = Guard::new(&[&mesh_path]);
+    for p in [&outputs.seg, &outputs.ply, &outputs.json_file, &outputs.png]
+        .into_iter()
+        .flatten()
+    {
+        guard.check(p)?;
+    }
+    if outputs.png.is_some() {
+        check_picture(&args.picture)?;
+    }
+    let config = config(args)?;
+    let loaded = load(&mesh_path, &args.clean)?;
+    let n = loaded.soup.n_vertices();
+    let result = {
+        let _stage = progress::stage(if config.band.uses_proxy(n) {
+            format!(
+                "segmenting {n} vertices (band on a {}-vertex proxy, then refinement)",
+                config.band.proxy_vertices
+            )
+        } else {
+            format!("segmenting {n} vertices")
+        });
+        segment(&loaded.soup.positions, &loaded.soup.triangles, &config)
+            .map_err(|e| pipeline_failure(e, &mesh_path))?
+    };
+    let input_labels: Vec<Vec<u32>> = result
+        .levels
+        .iter()
+        .map(|l| to_input_faces(&loaded, l))
+        .collect();
+
+    if let Some(dir) = &outputs.out_dir {
+        if args.hierarchy {
+            let stem = stem(&mesh_path);
+            for (level, labels) in result.levels.iter().zip(&input_labels) {
+                let seg = dir.join(format!("{stem}.k{}.seg", level.k));
+                guard.write(&seg, |w| write_seg(w, labels))?;
+                if args.ply.is_some() {
+                    write_coloured_ply(
+                        &guard,
+                        &dir.join(format!("{stem}.k{}.ply", level.k)),
+                        &loaded,
+                        labels,
+                    )?;
+                }
+            }
+        }
+    }
+    if let Some(p) = &outputs.seg {
+        guard.write(p, |w| write_seg(w, &input_labels[0]))?;
+    }
+    if let Some(p) = &outputs.ply {
+        if !args.hierarchy || default_run {
+            write_coloured_ply(&guard, p, &loaded, &input_labels[0])?;
+        }
+    }
+    if let Some(p) = &outputs.png {
+        write_picture(&guard, p, &loaded.input, &input_labels[0], &args.picture)?;
+    }
+    let report = report(&result, &loaded, &input_labels);
+    if let Some(p) = &outputs.json_file {
+        let text = serde_json::to_string_pretty(&report).runtime_err("cannot encode the report")?;
+        guard.write(p, |w| w.write_all(text.as_bytes()))?;
+    }
+    if args.json {
+        print_json(&report);
+    } else {
+        print_text(&human(&result, &loaded));
+    }
+    if default_run {
+        if let Some(dir) = &outputs.out_dir {
+            eprintln!("imseg: wrote {}", dir.display());
+        }
+    }
+    Ok(())
+}
+
+/// The mesh to read and the files to write; the default run uses the bundled cat and a fresh
+/// folder.
+fn resolve_outputs(args: &SegmentArgs) -> CmdResult<(PathBuf, Outputs, bool)> {
+    if args.hierarchy && args.out.is_none() {
+        return Err(input("--hierarchy needs --out DIR for the per-level files"));
+    }
+    if let Some(dir) = &args.out {
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir)
+                .input_err(format!("cannot create folder {}", dir.display()))?;
+        }
+    }
+    match &args.mesh {
+        Some(mesh) => Ok((
+            mesh.clone(),
+            Outputs {
+                seg: args.seg.clone(),
+                ply: args.ply.clone(),
+                json_file: None,
+                png: args.png.clone(),
+                out_dir: args.out.clone(),
+            },
+            false,
+        )),
+        None => {
+            let mesh = bundled_mesh()?;
+            let dir = match &args.out {
+                Some(d) => d.clone(),
+                None => fresh_folder("imseg-out-cat")?,
+            };
+            Ok((
+                mesh,
+                Outputs {
+                    seg: Some(args.seg.clone().unwrap_or_else(|| dir.join("cat.seg"))),
+                    ply: Some(args.ply.clone().unwrap_or_else(|| dir.join("cat.ply"))),
+                    json_file: Some(dir.join("cat.json")),
+                    png: Some(args.png.clone().unwrap_or_else(|| dir.join("cat.png"))),
+                    out_dir: Some(dir),
+                },
+                true,
+            ))
+        }
+    }
+}
+
+/// `data/cat.obj` from the current folder, else from the source tree this binary was built in.
+fn bundled_mesh() -> CmdResult<PathBuf> {
+    let here = PathBuf::from("data/cat.obj");
+    if here.is_file() {
+        return Ok(here);
+    }
+    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/cat.obj");
+    if built.is_file() {
+        return Ok(built);
+    }
+    Err(input(
+        "no mesh given and the bundled data/cat.obj was not found (run from the repository root)",
+    ))
+}
+
+/// A new folder `base`, `base-2`, `base-3`, … that did not exist before.
+fn fresh_folder(base: &str) -> CmdResult<PathBuf> {
+    for i in 1..10_000 {
+        let p = if i == 1 {
+            PathBuf::from(base)
+        } else {
+            PathBuf::from(format!("{base}-{i}"))
+        };
+        match std::fs::create_dir(&p) {
+            Ok(()) => return Ok(p),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(e) => return Err(e).runtime_err(format!("cannot create folder {}", p.display())),
+        }
+    }
+    Err(input(format!("too many {base}-N folders exist already")))
+}
+
+fn stem(path: &Path) -> String {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    name.trim_end_matches(".gz")
+        .rsplit_once('.')
+        .map_or(name.as_str(), |(s, _)| s)
+        .to_string()
+}
+
+fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
+    let mut c = SegmentConfig::default();
+    c.band = band_config(&args.band);
+    c.k = match args.k.as_str() {
+        "auto" => KChoice::Auto,
+        s => match s.parse::<usize>() {
+            Ok(k) if k >= 1 => KChoice::Fixed(k),
+            _ => {
+                return Err(input(format!(
+                    "-k takes `auto` or a positive number, not `{s}`"
+                )));
+            }
+        },
+    };
+    if args.band.band == 0 {
+        return Err(input("--band must be at least 1"));
+    }
+    if !(args.tol.is_finite() && args.tol > 0.0) {
+        return Err(input(format!("--tol must be positive, not {}", args.tol)));
+    }
+    c.gap_rule = match args.gap_rule {
+        GapRuleArg::Default => GapRule::default(),
+        GapRuleArg::Absolute => GapRule::Absolute,
+        GapRuleArg::Relative => GapRule::Relative,
+    };
+    if args.gap_rule == GapRuleArg::Relative {
+        c.k_range = (3, 20);
+    }
+    c.embedding = match args.embedding {
+        EmbeddingArg::Paper => EmbeddingKind::Paper,
+        EmbeddingArg::Scaled => EmbeddingKind::Scaled,
+    };
+    c.hierarchy = args.hierarchy;
+    c.merge_islands = !args.paper;
+    c.refine.tol = args.tol;
+    Ok(c)
+}
+
+/// Face labels of one level in the numbering of the input file.
+fn to_input_faces(loaded: &Loaded, level: &Level) -> Vec<u32> {
+    input_face_labels(
+        &loaded.input.triangles,
+        &loaded.report.face_origin,
+        &loaded.report.input_vertex,
+        &level.vertex_labels,
+        &level.face_labels,
+    )
+}
+
+fn write_coloured_ply(guard: &Guard, path: &Path, loaded: &Loaded, labels: &[u32]) -> CmdResult {
+    let colours = label_colors(labels);
+    let options = PlyOptions::default()
+        .with_face_colors(&colours)
+        .with_face_labels(labels);
+    guard.write(path, |w| write_ply(w, &loaded.input, &options))
+}
+
+fn report(r: &Segmentation, loaded: &Loaded, input_labels: &[Vec<u32>]) -> serde_json::Value {
+    let values = r.band.eigenvalues();
+    let gaps: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
+    json!({
+        "file": loaded.path.display().to_string(),
+        "vertices": loaded.soup.n_vertices(),
+        "faces": loaded.soup.n_faces(),
+        "input_vertices": loaded.input_vertices,
+        "input_faces": loaded.input_faces,
+        "proxy": r.band.proxy.as_ref().map(|d| json!({
+            "vertices": d.positions.len(),
+            "faces": d.triangles.len(),
+            "max_error_relative": d.report.max_error_relative,
+        })),
+        "proxy_vertices": r.band.proxy.as_ref().map(|d| d.positions.len()),
+        "band": values,
+        "band_residuals": r.band.pairs.residuals,
+        "gaps": gaps,
+        "zero_eigenvalues": r.n_zero_eigenvalues,
+        "candidates": r.candidates.iter().map(|c| json!({"k": c.k, "score": c.score, "gap": c.gap})).collect::<Vec<_>>(),
+        "chosen_k": r.chosen_k,
+        "refinement": r.refinement,
+        "eigenvalues": r.eigenvalues,
+        "residuals": r.residuals,
+        "levels": r.levels.iter().zip(input_labels).map(|(l, labels)| json!({
+            "k": l.k,
+            "segments": l.n_segments,
+            "segment_sizes": l.segment_sizes,
+            "input_faces_labelled": labels.len(),
+            "kmeans_iterations": l.kmeans_iterations,
+            "kmeans_converged": l.kmeans_converged,
+            "faces_moved": l.faces_moved,
+            "islands_merged": l.islands_merged,
+            "labels_split_by_component": l.labels_split_by_component,
+        })).collect::<Vec<_>>(),
+        "segment_sizes": r.levels[0].segment_sizes,
+        "timings": r.timings.0.iter().map(|(s, t)| json!({"stage": s, "seconds": t})).collect::<Vec<_>>(),
+        "total_seconds": r.timings.total(),
+    })
+}
+
+fn human(r: &Segmentation, loaded: &Loaded) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: {} vertices, {} faces",
+        loaded.path.display(),
+        loaded.soup.n_vertices(),
+        loaded.soup.n_faces()
+    );
+    match &r.band.proxy {
+        Some(d) => {
+            let _ = writeln!(
+                out,
+                "band of {} on a {}-vertex proxy",
+                r.band.eigenvalues().len(),
+                d.positions.len()
+            );
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "band of {} on the mesh itself",
+                r.band.eigenvalues().len()
+            );
+        }
+    }
+    let cands: Vec<String> = r
+        .candidates
+        .iter()
+        .take(5)
+        .map(|c| c.k.to_string())
+        .collect();
+    let _ = writeln!(out, "gap candidates (best first): {}", cands.join(", "));
+    if let Some(f) = &r.refinement {
+        let last = f.residual_history.last().copied().unwrap_or(f64::NAN);
+        let _ = writeln!(
+            out,
+            "refinement: {} subspace iterations on {} vectors, final residual {last:.1e}{}",
+            f.iterations,
+            f.block,
+            if f.fell_back_to_lanczos {
+                " (fell back to Lanczos)"
+            } else {
+                ""
+            }
+        );
+    }
+    for l in &r.levels {
+        let _ = writeln!(
+            out,
+            "k = {}: {} segments, sizes {:?}{}",
+            l.k,
+            l.n_segments,
+            l.segment_sizes,
+            if l.faces_moved > 0 {
+                format!(", {} faces moved by island merging", l.faces_moved)
+            } else {
+                String::new()
+            }
+        );
+    }
+    let times: Vec<String> = r
+        .timings
+        .0
+        .iter()
+        .map(|(s, t)| format!("{s} {t:.3}"))
+        .collect();
+    let _ = writeln!(
+        out,
+        "time (s): {} | total {:.3}",
+        times.join(", "),
+        r.timings.total()
+    );
+    out
+}

@@ -1,0 +1,176 @@
+//! The command line as a user meets it: exit codes, messages naming the file and line, outputs
+//! that appear only on success and never over the input, byte-identical results across thread
+//! counts.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn imseg() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_imseg"))
+}
+
+fn cat() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/cat.obj")
+}
+
+fn run(cmd: &mut Command) -> (i32, String, String) {
+    let Output {
+        status,
+        stdout,
+        stderr,
+    } = cmd.output().expect("imseg runs");
+    (
+        status.code().expect("exited, not killed"),
+        String::from_utf8_lossy(&stdout).into_owned(),
+        String::from_utf8_lossy(&stderr).into_owned(),
+    )
+}
+
+fn json(stdout: &str) -> serde_json::Value {
+    serde_json::from_str(stdout.trim())
+        .unwrap_or_else(|e| panic!("stdout is one JSON object ({e}): {stdout}"))
+}
+
+#[test]
+fn info_reports_the_bundled_cat() {
+    let (code, out, err) = run(imseg().args(["info", "--json"]).arg(cat()));
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(v["vertices"], 7949);
+    assert_eq!(v["faces"], 15894);
+    assert_eq!(v["edges"], 7949 + 15894 - 2); // closed genus 0: V − E + F = 2
+    assert_eq!(v["genus"], serde_json::json!([0]));
+    assert_eq!(v["closed"], true);
+    assert_eq!(v["components"], 1);
+}
+
+#[test]
+fn a_missing_file_is_an_input_error_naming_it() {
+    let (code, _, err) = run(imseg().args(["info", "/nonexistent/mesh.off"]));
+    assert_eq!(code, 2);
+    assert!(err.contains("/nonexistent/mesh.off"), "{err}");
+}
+
+#[test]
+fn a_bad_index_names_the_face_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.off");
+    std::fs::write(&path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n").unwrap();
+    let (code, _, err) = run(imseg().arg("info").arg(&path));
+    assert_eq!(code, 2);
+    assert!(err.contains("bad.off") && err.contains("line 6"), "{err}");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let (code, _, _) = run(imseg().args(["segment", "--no-such-flag"]));
+    assert_eq!(code, 2);
+    let (code, _, err) = run(imseg().args(["segment", "-k", "many"]).arg(cat()));
+    assert_eq!(code, 2);
+    assert!(err.contains("-k"), "{err}");
+}
+
+#[test]
+fn spectrum_json_has_the_band() {
+    let (code, out, err) = run(imseg()
+        .args(["spectrum", "--json", "--band", "12"])
+        .arg(cat()));
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(v["vertices"], 7949);
+    let values: Vec<f64> = serde_json::from_value(v["eigenvalues"].clone()).unwrap();
+    let residuals: Vec<f64> = serde_json::from_value(v["residuals"].clone()).unwrap();
+    assert_eq!(values.len(), 12);
+    assert_eq!(residuals.len(), 12);
+    assert!(
+        values.windows(2).all(|w| w[0] <= w[1]),
+        "ascending: {values:?}"
+    );
+    assert!(values[0].abs() < 1e-8 * values[11]);
+    assert!(v["proxy"]["vertices"].as_u64().unwrap() <= 2000);
+}
+
+#[test]
+fn output_over_the_input_is_refused_and_the_input_is_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("cat.obj");
+    std::fs::copy(cat(), &mesh).unwrap();
+    let before = std::fs::read(&mesh).unwrap();
+    let (code, _, err) = run(imseg()
+        .args(["segment", "-k", "4"])
+        .arg(&mesh)
+        .arg("--seg")
+        .arg(&mesh));
+    assert_eq!(code, 2);
+    assert!(err.contains("input"), "{err}");
+    assert_eq!(std::fs::read(&mesh).unwrap(), before);
+}
+
+#[test]
+fn an_unwritable_output_folder_is_an_input_error_and_nothing_appears() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("missing/labels.seg");
+    let (code, _, err) = run(imseg()
+        .args(["segment", "-k", "4"])
+        .arg(cat())
+        .arg("--seg")
+        .arg(&out));
+    assert_eq!(code, 2);
+    assert!(err.contains("missing"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn segment_writes_seg_and_ply_and_is_identical_across_thread_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut segs = Vec::new();
+    for threads in ["1", "2"] {
+        let seg = dir.path().join(format!("cat{threads}.seg"));
+        let ply = dir.path().join(format!("cat{threads}.ply"));
+        let (code, out, err) = run(imseg()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["segment", "-k", "6", "--json"])
+            .arg(cat())
+            .arg("--seg")
+            .arg(&seg)
+            .arg("--ply")
+            .arg(&ply));
+        assert_eq!(code, 0, "{err}");
+        let v = json(&out);
+        assert_eq!(v["chosen_k"], 6);
+        let text = std::fs::read_to_string(&seg).unwrap();
+        assert_eq!(text.lines().count(), 15894, "one label per input face");
+        let ply_bytes = std::fs::read(&ply).unwrap();
+        assert!(ply_bytes.starts_with(b"ply\nformat binary_little_endian 1.0\n"));
+        segs.push(text);
+        // No temporary files are left next to the outputs.
+        let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| !e.file_name().to_string_lossy().starts_with("cat"))
+            .collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+    assert_eq!(segs[0], segs[1], "labels depend on the thread count");
+}
+
+#[test]
+fn the_default_run_writes_into_a_fresh_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("data")).unwrap();
+    std::fs::copy(cat(), dir.path().join("data/cat.obj")).unwrap();
+    let (code, out, err) = run(imseg().current_dir(dir.path()).arg("segment"));
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("imseg-out-cat"), "{err}");
+    assert!(out.contains("segments"), "{out}");
+    for f in ["cat.seg", "cat.ply", "cat.json"] {
+        assert!(
+            dir.path().join("imseg-out-cat").join(f).is_file(),
+            "{f} missing"
+        );
+    }
+    // A second run does not overwrite the first.
+    let (code, _, err) = run(imseg().current_dir(dir.path()).arg("segment"));
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.path().join("imseg-out-cat-2/cat.seg").is_file());
+}

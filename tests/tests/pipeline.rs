@@ -1,0 +1,166 @@
+//! The segmentation pipeline end to end: parts known by construction, multiresolution
+//! eigenvectors against a direct solve, determinism across thread counts, pose consistency.
+
+mod common;
+
+use imseg_halfedge::HalfedgeMesh;
+use imseg_lanczos::{LanczosConfig, Mass, lanczos};
+use imseg_laplacian::{MassKind, cotan_laplacian, mass_matrix};
+use imseg_segment::matching::best_matching_agreement;
+use imseg_segment::{KChoice, SegmentConfig, segment};
+
+#[test]
+fn dumbbell_is_split_at_its_neck() {
+    let soup = common::dumbbell(0.2, 160, 48);
+    let mesh = HalfedgeMesh::from_triangles(soup.positions.len(), &soup.triangles)
+        .expect("closed manifold");
+    assert_eq!(mesh.genus(), vec![Some(0)]);
+    let mut config = SegmentConfig::default();
+    config.k = KChoice::Fixed(2);
+    let result = segment(&soup.positions, &soup.triangles, &config).expect("segments");
+    let level = &result.levels[0];
+    assert_eq!(level.n_segments, 2);
+    // Truth by construction: the side of the neck. Faces of the neck itself (|x| < 1.2) may go
+    // either way; every bulb face must be on its bulb's side.
+    let truth: Vec<u32> = soup
+        .triangles
+        .iter()
+        .map(|t| {
+            u32::from(
+                t.iter()
+                    .map(|&v| soup.positions[v as usize][0])
+                    .sum::<f64>()
+                    > 0.0,
+            )
+        })
+        .collect();
+    let bulbs: Vec<usize> = (0..soup.triangles.len())
+        .filter(|&f| {
+            soup.triangles[f]
+                .iter()
+                .all(|&v| soup.positions[v as usize][0].abs() > 1.2)
+        })
+        .collect();
+    let pred: Vec<u32> = bulbs.iter().map(|&f| level.face_labels[f]).collect();
+    let want: Vec<u32> = bulbs.iter().map(|&f| truth[f]).collect();
+    let agreement = best_matching_agreement(&pred, &want, None).unwrap();
+    assert_eq!(agreement, 1.0, "bulb faces split across the neck");
+    // And the automatic k finds the two parts as a gap candidate: λ₁ is tiny next to λ₂ because
+    // the neck is thin (a Cheeger bottleneck).
+    assert!(
+        result.candidates.iter().take(3).any(|c| c.k == 2),
+        "{:?}",
+        result.candidates
+    );
+}
+
+#[test]
+fn multiresolution_eigenvectors_match_a_direct_solve() {
+    let Some(data) = common::shared_data() else {
+        return;
+    };
+    for id in [1, 381] {
+        let soup = common::read_clean(&data.join(format!("psb_dev/off/{id}.off")));
+        let k = 8;
+        let mut config = SegmentConfig::default();
+        config.k = KChoice::Fixed(k);
+        config.refine.tol = 1e-9;
+        config.reorder = false; // compare vertex by vertex with the direct solve
+        let result = segment(&soup.positions, &soup.triangles, &config).expect("segments");
+        let refinement = result
+            .refinement
+            .as_ref()
+            .expect("PSB meshes above 3000 vertices use the proxy");
+        assert!(!refinement.fell_back_to_lanczos);
+
+        let l = cotan_laplacian(&soup.positions, &soup.triangles).unwrap();
+        let m = mass_matrix(&soup.positions, &soup.triangles, MassKind::Voronoi).unwrap();
+        let direct = lanczos(
+            l.view(),
+            &Mass::Diagonal(&m),
+            k + 1,
+            &LanczosConfig::default(),
+        )
+        .unwrap();
+        for i in 1..k {
+            let rel = (result.eigenvalues[i] - direct.eigenvalues[i]).abs() / direct.eigenvalues[i];
+            assert!(
+                rel < 1e-6,
+                "mesh {id}: λ_{i} {} vs direct {} (rel {rel:e})",
+                result.eigenvalues[i],
+                direct.eigenvalues[i]
+            );
+        }
+        // Compare the subspaces of the first k − 1 pairs (a gap after them is not guaranteed
+        // at k; λ_{k−1} < λ_k strictly on these meshes, checked above through the values).
+        let gap_ok = direct.eigenvalues[k - 1] < direct.eigenvalues[k] * (1.0 - 1e-3);
+        let width = if gap_ok { k } else { k - 1 };
+        let ours = result_vectors(&result, width);
+        let reference = direct.eigenvectors.columns(0, width);
+        let dist = common::subspace_distance(&reference, &ours, &m);
+        let worst = dist.iter().fold(0.0_f64, |a, &b| a.max(b));
+        eprintln!(
+            "mesh {id}: {} refinement iterations, largest principal-angle sine ≤ {worst:.2e}",
+            refinement.iterations
+        );
+        assert!(worst < 1e-3, "mesh {id}: subspace distance {dist:?}");
+    }
+}
+
+fn result_vectors(r: &imseg_segment::Segmentation, width: usize) -> imseg_lanczos::Block {
+    r.eigenvectors.columns(0, width)
+}
+
+#[test]
+fn labels_do_not_depend_on_the_thread_count() {
+    let soup = common::dumbbell(0.3, 120, 40);
+    let mut config = SegmentConfig::default();
+    config.k = KChoice::Fixed(5);
+    config.band.proxy_threshold = 1000; // exercise the proxy + refinement path
+    config.band.proxy_vertices = 800;
+    let labels: Vec<Vec<u32>> = [1, 2]
+        .iter()
+        .map(|&t| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                segment(&soup.positions, &soup.triangles, &config)
+                    .unwrap()
+                    .levels[0]
+                    .face_labels
+                    .clone()
+            })
+        })
+        .collect();
+    assert_eq!(labels[0], labels[1]);
+}
+
+#[test]
+fn horse_poses_get_matching_segments() {
+    let Some(data) = common::shared_data() else {
+        return;
+    };
+    let dir = data.join("sumner_deformation_transfer/horse-poses");
+    let mut config = SegmentConfig::default();
+    config.k = KChoice::Fixed(7); // the paper's horse (Table 1)
+    let labels: Vec<Vec<u32>> = ["horse-01.obj.gz", "horse-05.obj.gz"]
+        .iter()
+        .map(|f| {
+            let soup = common::read_clean(&dir.join(f));
+            segment(&soup.positions, &soup.triangles, &config)
+                .unwrap()
+                .levels[0]
+                .face_labels
+                .clone()
+        })
+        .collect();
+    assert_eq!(labels[0].len(), labels[1].len(), "poses share connectivity");
+    let agreement = best_matching_agreement(&labels[0], &labels[1], None).unwrap();
+    eprintln!(
+        "horse-01 vs horse-05, k = 7: {:.1}% of faces agree after matching",
+        100.0 * agreement
+    );
+    assert!(agreement > 0.8, "pose consistency {agreement}");
+}
