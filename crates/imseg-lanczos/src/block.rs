@@ -152,3 +152,19 @@ impl Block {
         b
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn column_major_layout() {
+        let b = Block::from_col_major(2, 3, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).unwrap();
+        assert_eq!(b.col(1), &[3.0, 4.0]);
+        assert_eq!(b.get(1, 2), 6.0);
+        assert_eq!(b.columns(1, 2).as_slice(), &[3.0, 4.0, 5.0, 6.0]);
+        assert!(Block::from_col_major(2, 2, vec![0.0; 3]).is_err());
+        let m = b.mat();
+        assert_eq!(m[(0, 2)], 5.0);
+    }
+}

@@ -433,3 +433,26 @@ fn not_converged(
         }),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clusters_are_counted() {
+        assert_eq!(largest_cluster(&[0.0, 1e-16, 2.0, 2.0, 2.0, 3.0]), 3);
+        assert_eq!(largest_cluster(&[1.0, 2.0, 3.0]), 1);
+        assert_eq!(largest_cluster(&[0.0, 0.0]), 2);
+    }
+
+    #[test]
+    fn default_sizes_fit() {
+        let c = LanczosConfig::default();
+        let s = Sizes::new(10_000, 40, &c).unwrap();
+        assert_eq!((s.b, s.keep, s.max_basis), (8, 48, 88));
+        assert!(
+            Sizes::new(50, 40, &c).is_none(),
+            "too small for Krylov: dense path"
+        );
+    }
+}

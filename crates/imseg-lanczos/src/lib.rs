@@ -8,7 +8,7 @@
 //! - [`lanczos()`]: shift-invert block Lanczos with full reorthogonalization and thick
 //!   (Krylov–Schur) restart, returning the `nev` smallest eigenpairs; it resolves exact
 //!   multiplicities (block Krylov plus a deflation check with fresh random blocks).
-//! - `subspace_iteration`: block inverse iteration with Rayleigh–Ritz and locking, seeded by a
+//! - [`subspace_iteration()`]: block inverse iteration with Rayleigh–Ritz and locking, seeded by a
 //!   caller-supplied block (e.g. eigenvectors prolongated from a coarse mesh).
 //! - [`dense`]: a dense reference solver for small problems and tests.
 //!
@@ -45,6 +45,7 @@ mod lanczos;
 mod linalg;
 mod residual;
 mod sparse;
+mod subspace;
 
 pub use block::Block;
 pub use error::EigenError;
@@ -52,6 +53,7 @@ pub use factor::{FactorKind, Factorization, Symbolic, shifted};
 pub use lanczos::{LanczosConfig, Shift, lanczos, lanczos_with_factorization};
 pub use residual::{m_orthonormality_error, residuals};
 pub use sparse::Mass;
+pub use subspace::{SubspaceConfig, subspace_iteration};
 
 /// Counters and diagnostics of one solve.
 #[derive(Clone, Debug, Default, PartialEq)]

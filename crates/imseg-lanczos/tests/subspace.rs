@@ -1,0 +1,206 @@
+//! Subspace iteration from perturbed starts, factorization reuse across shifts.
+
+mod common;
+use common::*;
+use imseg_lanczos::{
+    Block, EigenError, Factorization, LanczosConfig, Mass, SubspaceConfig, Symbolic,
+    lanczos_with_factorization, m_orthonormality_error, shifted, subspace_iteration,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Columns `0..p` of `x` plus noise of M-norm `eps` per column.
+fn perturbed(x: &Block, mass: &[f64], p: usize, eps: f64, seed: u64) -> Block {
+    let n = x.n_rows();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut cols = Vec::new();
+    for j in 0..p {
+        let noise: Vec<f64> = (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let nn: f64 = noise
+            .iter()
+            .zip(mass)
+            .map(|(a, m)| a * a * m)
+            .sum::<f64>()
+            .sqrt();
+        cols.push(
+            x.col(j)
+                .iter()
+                .zip(&noise)
+                .map(|(a, b)| a + eps * b / nn)
+                .collect(),
+        );
+    }
+    Block::from_columns(n, &cols).unwrap()
+}
+
+#[test]
+fn perturbed_exact_eigenvectors_converge_in_few_iterations() {
+    let p = path(30);
+    let l = kron_sum(&p, &path(24));
+    let n = l.rows();
+    let m = random_mass(n, 0.5, 2.0, 4);
+    let mass = Mass::Diagonal(&m);
+    let dense = imseg_lanczos::dense::generalized_eigen(l.view(), &mass).unwrap();
+    let (nev, p) = (10, 20);
+    let x0 = perturbed(&dense.eigenvectors, &m, p, 1e-3, 7);
+    let a = shifted(l.view(), &mass, -1e-3).unwrap();
+    let sym = Symbolic::analyze(a.view()).unwrap();
+    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let r =
+        subspace_iteration(l.view(), &mass, &fact, &x0, nev, &SubspaceConfig::default()).unwrap();
+    // From 1e-3 to 1e-10 with p = 2·nev on a 2D spectrum: 8 accelerated steps (measured), about
+    // twice as many for plain subspace iteration.
+    assert!(
+        r.stats.iterations <= 8,
+        "iterations {} history {:?}",
+        r.stats.iterations,
+        r.stats.residual_history
+    );
+    let mut plain = SubspaceConfig::default();
+    plain.accelerate = false;
+    let rp = subspace_iteration(l.view(), &mass, &fact, &x0, nev, &plain).unwrap();
+    assert!(
+        rp.stats.iterations > r.stats.iterations,
+        "plain {} vs accelerated {}",
+        rp.stats.iterations,
+        r.stats.iterations
+    );
+    assert_eq!(r.stats.residual_history.len(), r.stats.iterations + 1);
+    assert!(
+        r.stats.residual_history[0] > 1e-6,
+        "the start really is perturbed"
+    );
+    for k in 0..nev {
+        assert_close(
+            r.eigenvalues[k],
+            dense.eigenvalues[k],
+            1e-10,
+            1e-9,
+            &format!("λ{k}"),
+        );
+        assert!(r.residuals[k] <= 1e-10);
+    }
+    assert!(m_orthonormality_error(&r.eigenvectors, &mass).unwrap() < 1e-10);
+}
+
+#[test]
+fn exact_start_needs_no_solve() {
+    let l = path(200);
+    let dense = imseg_lanczos::dense::generalized_eigen(l.view(), &Mass::Identity).unwrap();
+    let a = shifted(l.view(), &Mass::Identity, -1e-2).unwrap();
+    let sym = Symbolic::analyze(a.view()).unwrap();
+    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let x0 = dense.eigenvectors.columns(0, 6);
+    let r = subspace_iteration(
+        l.view(),
+        &Mass::Identity,
+        &fact,
+        &x0,
+        4,
+        &SubspaceConfig::default(),
+    )
+    .unwrap();
+    assert_eq!(r.stats.iterations, 0);
+    assert_eq!(r.eigenvalues.len(), 4);
+}
+
+#[test]
+fn random_start_converges_and_cap_reports_not_converged() {
+    let l = cycle(300);
+    let n = l.rows();
+    let a = shifted(l.view(), &Mass::Identity, -1e-2).unwrap();
+    let sym = Symbolic::analyze(a.view()).unwrap();
+    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let x0 = Block::from_col_major(
+        n,
+        12,
+        (0..n * 12).map(|_| rng.gen_range(-1.0..1.0)).collect(),
+    )
+    .unwrap();
+    let mut capped = SubspaceConfig::default();
+    capped.max_iterations = 1;
+    match subspace_iteration(l.view(), &Mass::Identity, &fact, &x0, 5, &capped) {
+        Err(EigenError::NotConverged {
+            nev: 5,
+            n_converged,
+            max_residual,
+            partial,
+        }) => {
+            assert!(n_converged < 5 && max_residual > 1e-10);
+            assert_eq!(partial.stats.iterations, 1);
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+    let mut generous = SubspaceConfig::default();
+    generous.max_iterations = 2000;
+    let r = subspace_iteration(l.view(), &Mass::Identity, &fact, &x0, 5, &generous).unwrap();
+    let exact = cycle_spectrum(n);
+    for k in 0..5 {
+        assert_close(r.eigenvalues[k], exact[k], 1e-10, 1e-8, &format!("λ{k}"));
+    }
+    // The history is the max wanted residual per step; it ends below the tolerance.
+    assert!(*r.stats.residual_history.last().unwrap() <= 1e-10);
+}
+
+#[test]
+fn symbolic_reused_for_two_shifts() {
+    let l = random_spd(300, 600, 0.0, 5);
+    let m = random_mass(300, 0.5, 1.5, 6);
+    let mass = Mass::Diagonal(&m);
+    let a1 = shifted(l.view(), &mass, -1e-3).unwrap();
+    let a2 = shifted(l.view(), &mass, -0.5).unwrap();
+    let sym = Symbolic::analyze(a1.view()).unwrap();
+    let f1 = Factorization::new(&sym, a1.view()).unwrap();
+    let f2 = Factorization::new(&sym, a2.view()).unwrap();
+    let mut config = LanczosConfig::default();
+    config.block_size = 4;
+    let r1 = lanczos_with_factorization(l.view(), &mass, &f1, 8, &config).unwrap();
+    let r2 = lanczos_with_factorization(l.view(), &mass, &f2, 8, &config).unwrap();
+    for k in 0..8 {
+        assert_close(
+            r1.eigenvalues[k],
+            r2.eigenvalues[k],
+            1e-10,
+            1e-9,
+            &format!("λ{k}"),
+        );
+    }
+    // A pattern that differs from the analyzed one is rejected, not misread.
+    let other = shifted(path(300).view(), &mass, -1e-3).unwrap();
+    assert!(matches!(
+        Factorization::new(&sym, other.view()),
+        Err(EigenError::InvalidInput(_))
+    ));
+}
+
+#[test]
+fn sparse_mass_pencil_matches_dense() {
+    // A Galerkin-like SPD mass: I + 0.1·(path Laplacian), tridiagonal.
+    let n = 220;
+    let lp = path(n);
+    let mut tri = sprs::TriMat::new((n, n));
+    for (v, (i, j)) in lp.iter() {
+        tri.add_triplet(i, j, 0.1 * v);
+    }
+    for i in 0..n {
+        tri.add_triplet(i, i, 1.0);
+    }
+    let msp: sprs::CsMat<f64> = tri.to_csr();
+    let l = random_spd(n, 300, 0.0, 8);
+    let mass = Mass::Sparse(msp.view());
+    let dense = imseg_lanczos::dense::generalized_eigen(l.view(), &mass).unwrap();
+    let mut config = LanczosConfig::default();
+    config.block_size = 4;
+    let r = imseg_lanczos::lanczos(l.view(), &mass, 8, &config).unwrap();
+    for k in 0..8 {
+        assert_close(
+            r.eigenvalues[k],
+            dense.eigenvalues[k],
+            1e-10,
+            1e-9,
+            &format!("λ{k}"),
+        );
+    }
+    assert!(m_orthonormality_error(&r.eigenvectors, &mass).unwrap() < 1e-10);
+}
