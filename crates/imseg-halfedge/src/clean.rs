@@ -21,6 +21,7 @@
 //! Horn, "Cutting and stitching: converting sets of polygons to manifold surfaces", IEEE TVCG
 //! 7(2), 2001), restricted to cutting.
 
+use crate::mesh::sorted_sides;
 use crate::{FaceId, MeshError, TriangleSoup, VertexId};
 
 const NONE: u32 = u32::MAX;
@@ -202,7 +203,7 @@ pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshE
 
     // Working vertex ids: input ids, then copies appended; `work_origin` maps back.
     let mut work_origin: Vec<u32> = (0..n_in as u32).collect();
-    make_manifold(
+    let sides = make_manifold(
         &mut faces,
         &origin,
         &mut work_origin,
@@ -211,7 +212,14 @@ pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshE
     )?;
     if config.orient {
         let position = |w: u32| soup.positions[work_origin[w as usize] as usize];
-        orient(&mut faces, &origin, config.outward, position, &mut report)?;
+        orient(
+            &mut faces,
+            &sides,
+            &origin,
+            config.outward,
+            position,
+            &mut report,
+        )?;
     }
 
     // Renumber the referenced working vertices in increasing working order.
@@ -389,20 +397,6 @@ fn drop_duplicates(faces: &mut Vec<[u32; 3]>, origin: &mut Vec<u32>, report: &mu
     report.duplicate_faces = keep.iter().filter(|k| !**k).count();
 }
 
-/// The sides of all faces grouped by undirected edge: `(lo, hi, side)` sorted, where side
-/// `3f + i` runs from corner `i` to corner `i + 1` of face `f`.
-fn edge_sides(faces: &[[u32; 3]]) -> Vec<(u32, u32, u32)> {
-    let mut sides: Vec<(u32, u32, u32)> = Vec::with_capacity(3 * faces.len());
-    for (f, t) in faces.iter().enumerate() {
-        for i in 0..3 {
-            let (a, b) = (t[i], t[(i + 1) % 3]);
-            sides.push((a.min(b), a.max(b), (3 * f + i) as u32));
-        }
-    }
-    sides.sort_unstable();
-    sides
-}
-
 /// Ranges of `sides` that share an undirected edge.
 fn edge_groups(sides: &[(u32, u32, u32)]) -> Vec<std::ops::Range<usize>> {
     let mut groups = Vec::new();
@@ -486,15 +480,16 @@ fn corner_of(faces: &[[u32; 3]], f: usize, v: u32) -> u32 {
     (3 * f + i) as u32
 }
 
-/// Stage 5: cuts non-manifold edges and splits multi-fan vertices (or rejects them).
+/// Stage 5: cuts non-manifold edges and splits multi-fan vertices (or rejects them). Returns
+/// the sorted sides of the resulting faces (see [`sorted_sides`]).
 fn make_manifold(
     faces: &mut [[u32; 3]],
     origin: &[u32],
     work_origin: &mut Vec<u32>,
     policy: NonManifoldPolicy,
     report: &mut CleanReport,
-) -> Result<(), MeshError> {
-    let sides = edge_sides(faces);
+) -> Result<Vec<(u32, u32, u32)>, MeshError> {
+    let sides = sorted_sides(faces, work_origin.len());
     let groups = edge_groups(&sides);
 
     // Bow-ties are counted against the uncut surface: all faces on an edge joined.
@@ -527,32 +522,28 @@ fn make_manifold(
                 n_fans: fans_before[v],
             });
         }
-        return Ok(());
+        return Ok(sides);
     }
     report.non_manifold_edges_split = n_nm_edges;
     report.non_manifold_vertices_split = n_nm_vertices;
     if n_nm_edges == 0 && n_nm_vertices == 0 {
-        return Ok(());
+        return Ok(sides);
     }
 
     let mut sides = sides;
     let mut groups = groups;
     loop {
         let mut cut = Corners::new(3 * faces.len());
-        for g in &groups {
-            let (s, p) = if g.len() == 1 {
-                continue;
-            } else {
-                glued_pair(faces, &sides[g.clone()])
-            };
+        for g in groups.iter().filter(|g| g.len() > 1) {
+            let (s, p) = glued_pair(faces, &sides[g.clone()]);
             cut.glue(faces, s, p);
         }
         split_fans(faces, &mut cut, work_origin);
 
-        sides = edge_sides(faces);
+        sides = sorted_sides(faces, work_origin.len());
         groups = edge_groups(&sides);
         if groups.iter().all(|g| g.len() <= 2) {
-            return Ok(());
+            return Ok(sides);
         }
         // A detached face can still be in the glued pair's fan at both ends when the fans wrap
         // around; give such faces a private copy of the lower endpoint and re-fan.
@@ -568,7 +559,7 @@ fn make_manifold(
                 }
             }
         }
-        sides = edge_sides(faces);
+        sides = sorted_sides(faces, work_origin.len());
         groups = edge_groups(&sides);
     }
 }
@@ -608,89 +599,87 @@ fn split_fans(faces: &mut [[u32; 3]], uf: &mut Corners, work_origin: &mut Vec<u3
 
 /// Stage 6: flips the minority orientation of each face-connected component, then (with
 /// `outward`) reverses closed components of negative signed volume.
+///
+/// Components and relative orientations come from one union-find with parities over the
+/// edges with two faces (all edges have at most two after stage 5): a face's parity says
+/// whether it must be flipped relative to its component's lowest face. No adjacency lists or
+/// queues are built, which keeps this stage memory-light on meshes with millions of faces.
 fn orient(
     faces: &mut [[u32; 3]],
+    sides: &[(u32, u32, u32)],
     origin: &[u32],
     outward: bool,
     position: impl Fn(u32) -> [f64; 3],
     report: &mut CleanReport,
 ) -> Result<(), MeshError> {
     let n = faces.len();
-    let sides = edge_sides(faces);
-    // Face adjacency: (neighbour, same_direction) per face, via edges with two faces (all
-    // edges have at most two after stage 5).
-    let mut adj_start = vec![0usize; n + 1];
-    let mut pairs = Vec::new();
-    for g in edge_groups(&sides) {
-        if g.len() == 2 {
-            let (s, p) = (sides[g.start].2, sides[g.start + 1].2);
-            let same = side_tail(faces, s) == side_tail(faces, p);
-            pairs.push(((s / 3) as usize, (p / 3) as usize, same));
-        }
-    }
-    for &(f, g, _) in &pairs {
-        adj_start[f + 1] += 1;
-        adj_start[g + 1] += 1;
-    }
-    for i in 0..n {
-        adj_start[i + 1] += adj_start[i];
-    }
-    let mut fill = adj_start.clone();
-    let mut adj = vec![(0usize, false); adj_start[n]];
-    for &(f, g, same) in &pairs {
-        adj[fill[f]] = (g, same);
-        fill[f] += 1;
-        adj[fill[g]] = (f, same);
-        fill[g] += 1;
-    }
-
-    // Breadth-first parity assignment: a neighbour across a same-direction edge must have the
-    // opposite parity. Parity 1 means "flip relative to the component's first face".
-    let mut parity = vec![u8::MAX; n];
-    let mut flip = vec![false; n];
-    let mut queue = std::collections::VecDeque::new();
-    let mut component = 0;
-    for seed in 0..n {
-        if parity[seed] != u8::MAX {
-            continue;
-        }
-        parity[seed] = 0;
-        queue.push_back(seed);
-        let mut members = Vec::new();
-        while let Some(f) = queue.pop_front() {
-            members.push(f);
-            for &(g, same) in &adj[adj_start[f]..adj_start[f + 1]] {
-                let want = parity[f] ^ u8::from(same);
-                if parity[g] == u8::MAX {
-                    parity[g] = want;
-                    queue.push_back(g);
-                } else if parity[g] != want {
-                    return Err(MeshError::NonOrientable {
-                        component,
-                        face: FaceId(origin[g]),
-                    });
+    let groups = edge_groups(sides);
+    let mut uf = ParityForest::new(n);
+    let mut open = vec![false; n];
+    for g in &groups {
+        match g.len() {
+            1 => open[(sides[g.start].2 / 3) as usize] = true,
+            2 => {
+                let (s, p) = (sides[g.start].2, sides[g.start + 1].2);
+                // Two faces traversing the edge the same way need opposite parities.
+                let same = u8::from(side_tail(faces, s) == side_tail(faces, p));
+                let (f, q) = (s / 3, p / 3);
+                if !uf.union(f, q, same) {
+                    return Err(non_orientable(n, sides, &groups, origin, q));
                 }
             }
+            _ => unreachable!("stage 5 leaves at most two faces per edge"),
         }
-        let ones = members.iter().filter(|&&f| parity[f] == 1).count();
-        let flip_parity = if 2 * ones > members.len() { 0 } else { 1 };
-        for &f in &members {
-            flip[f] = parity[f] == flip_parity;
-        }
-        // Closed means every side is glued: three neighbours per face.
-        let closed = members
-            .iter()
-            .all(|&f| adj_start[f + 1] - adj_start[f] == 3);
-        if outward && closed && signed_volume(faces, &members, &flip, &position) < 0.0 {
-            for &f in &members {
-                flip[f] = !flip[f];
-            }
-            report.components_reversed += 1;
-        }
-        component += 1;
     }
-    for (t, &fl) in faces.iter_mut().zip(&flip) {
-        if fl {
+
+    // Roots are the lowest face of their component, so per-root tallies index components.
+    let mut parity = vec![0u8; n];
+    let mut root = vec![0u32; n];
+    let mut ones = vec![0usize; n];
+    let mut size = vec![0usize; n];
+    let mut closed = vec![true; n];
+    for f in 0..n {
+        let (r, p) = uf.find(f as u32);
+        root[f] = r;
+        parity[f] = p;
+        ones[r as usize] += usize::from(p);
+        size[r as usize] += 1;
+        closed[r as usize] &= !open[f];
+    }
+    // Flip the minority parity; on a tie keep the lowest face as it is.
+    let flip: Vec<bool> = (0..n)
+        .map(|f| {
+            let r = root[f] as usize;
+            let flip_parity = u8::from(2 * ones[r] <= size[r]);
+            parity[f] == flip_parity
+        })
+        .collect();
+    let mut reverse = vec![false; n];
+    if outward {
+        let mut six_v = vec![0.0f64; n];
+        for f in 0..n {
+            let r = root[f] as usize;
+            if !closed[r] {
+                continue;
+            }
+            // Measured from a vertex of the component to limit cancellation far from the origin.
+            let o = position(faces[r][0]);
+            let mut t = faces[f];
+            if flip[f] {
+                t.swap(1, 2);
+            }
+            let [a, b, c] = t.map(|v| crate::geometry::sub(&o, &position(v)));
+            six_v[r] += crate::geometry::dot(&a, &crate::geometry::cross(&b, &c));
+        }
+        for r in 0..n {
+            if root[r] as usize == r && closed[r] && six_v[r] < 0.0 {
+                reverse[r] = true;
+                report.components_reversed += 1;
+            }
+        }
+    }
+    for (f, t) in faces.iter_mut().enumerate() {
+        if flip[f] != reverse[root[f] as usize] {
             t.swap(1, 2);
             report.faces_flipped += 1;
         }
@@ -698,31 +687,100 @@ fn orient(
     Ok(())
 }
 
-/// Six times the signed volume enclosed by `members` (with `flip` applied), measured from the
-/// first vertex of the first member to limit cancellation far from the origin.
-fn signed_volume(
-    faces: &[[u32; 3]],
-    members: &[usize],
-    flip: &[bool],
-    position: &impl Fn(u32) -> [f64; 3],
-) -> f64 {
-    use crate::geometry::{cross, dot, sub};
-    let origin = position(faces[members[0]][0]);
-    let mut six_v = 0.0;
-    for &f in members {
-        let mut t = faces[f];
-        if flip[f] {
-            t.swap(1, 2);
+/// The error for an orientation contradiction found at face `face`: numbers the components
+/// (by lowest face, over all two-face edges) to name the one holding it.
+fn non_orientable(
+    n: usize,
+    sides: &[(u32, u32, u32)],
+    groups: &[std::ops::Range<usize>],
+    origin: &[u32],
+    face: u32,
+) -> MeshError {
+    let mut uf = ParityForest::new(n);
+    for g in groups.iter().filter(|g| g.len() == 2) {
+        // Plain merging, ignoring parities: only the partition into components matters here.
+        let (f, q) = (sides[g.start].2 / 3, sides[g.start + 1].2 / 3);
+        let (rf, rq) = (uf.find(f).0, uf.find(q).0);
+        if rf != rq {
+            uf.parent[rf.max(rq) as usize] = rf.min(rq);
         }
-        let [a, b, c] = t.map(|v| sub(&origin, &position(v)));
-        six_v += dot(&a, &cross(&b, &c));
     }
-    six_v
+    let target = uf.find(face).0;
+    let component = (0..n as u32)
+        .filter(|&f| uf.find(f).0 == f && f < target)
+        .count();
+    MeshError::NonOrientable {
+        component,
+        face: FaceId(origin[face as usize]),
+    }
+}
+
+/// Union-find over faces where each face also stores its parity relative to its parent.
+struct ParityForest {
+    parent: Vec<u32>,
+    parity: Vec<u8>,
+}
+
+impl ParityForest {
+    fn new(n: usize) -> Self {
+        Self {
+            parent: (0..n as u32).collect(),
+            parity: vec![0; n],
+        }
+    }
+
+    /// The root of `x` and the parity of `x` relative to it, compressing the path.
+    fn find(&mut self, x: u32) -> (u32, u8) {
+        let mut r = x;
+        let mut p = 0;
+        while self.parent[r as usize] != r {
+            p ^= self.parity[r as usize];
+            r = self.parent[r as usize];
+        }
+        // Point every node on the path at the root with its parity to the root.
+        let (mut y, mut py) = (x, p);
+        while self.parent[y as usize] != y {
+            let next = self.parent[y as usize];
+            let p_next = py ^ self.parity[y as usize];
+            self.parent[y as usize] = r;
+            self.parity[y as usize] = py;
+            y = next;
+            py = p_next;
+        }
+        (r, p)
+    }
+
+    /// Records `parity(a) ^ parity(b) == relation`; `false` if it contradicts what is known.
+    fn union(&mut self, a: u32, b: u32, relation: u8) -> bool {
+        let (ra, pa) = self.find(a);
+        let (rb, pb) = self.find(b);
+        if ra == rb {
+            return pa ^ pb == relation;
+        }
+        // The lower root wins, so every root is the lowest face of its set.
+        let (lo, hi) = (ra.min(rb), ra.max(rb));
+        self.parent[hi as usize] = lo;
+        self.parity[hi as usize] = pa ^ pb ^ relation;
+        true
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn parity_forest_detects_odd_cycles() {
+        let mut uf = ParityForest::new(4);
+        assert!(uf.union(0, 1, 1));
+        assert!(uf.union(1, 2, 1));
+        assert_eq!(uf.find(2), (0, 0));
+        assert!(uf.union(3, 2, 0));
+        assert_eq!(uf.find(3), (0, 0));
+        // 0-1-2 with two "opposite" relations makes 0 and 2 equal; claiming otherwise fails.
+        assert!(!uf.union(0, 2, 1));
+        assert!(uf.union(0, 2, 0));
+    }
 
     #[test]
     fn weld_picks_lowest_index_and_merges_signed_zero() {
@@ -742,7 +800,7 @@ mod tests {
     fn glued_pair_prefers_opposite_direction() {
         // Edge (0, 1) in faces 0 (0->1), 1 (0->1), 2 (1->0).
         let faces = [[0, 1, 2], [0, 1, 3], [1, 0, 4]];
-        let sides = edge_sides(&faces);
+        let sides = sorted_sides(&faces, 5);
         let g = edge_groups(&sides)
             .into_iter()
             .find(|g| g.len() == 3)
@@ -754,7 +812,7 @@ mod tests {
     fn fans_of_a_bow_tie() {
         // Two triangles touching at vertex 0.
         let mut faces = [[0, 1, 2], [0, 3, 4]];
-        let sides = edge_sides(&faces);
+        let sides = sorted_sides(&faces, 5);
         let mut uf = Corners::new(6);
         for g in edge_groups(&sides) {
             if g.len() == 2 {

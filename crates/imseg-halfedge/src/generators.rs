@@ -271,16 +271,9 @@ pub fn subdivide(soup: &TriangleSoup, scheme: Subdivision) -> TriangleSoup {
             "subdivide: triangle index out of range"
         );
     }
-    // (lo, hi, opposite vertex, side = 3f + i); sides of one edge end up adjacent.
-    let mut sides: Vec<(u32, u32, u32, u32)> = Vec::with_capacity(3 * soup.triangles.len());
-    for (f, t) in soup.triangles.iter().enumerate() {
-        for i in 0..3 {
-            let (a, b) = (t[i], t[(i + 1) % 3]);
-            sides.push((a.min(b), a.max(b), t[(i + 2) % 3], (3 * f + i) as u32));
-        }
-    }
-    sides.sort_unstable_by_key(|s| (s.0, s.1, s.3));
-
+    // (lo, hi, side = 3f + i), sorted, so the sides of one edge are adjacent.
+    let sides = crate::mesh::sorted_sides(&soup.triangles, nv);
+    let opposite = |side: u32| soup.triangles[(side / 3) as usize][((side % 3 + 2) % 3) as usize];
     let mut side_edge = vec![0u32; sides.len()];
     let mut positions = p.clone();
     // Per old vertex: neighbour count and sum, boundary neighbour count and sum, crease flag.
@@ -298,12 +291,15 @@ pub fn subdivide(soup: &TriangleSoup, scheme: Subdivision) -> TriangleSoup {
         let (a, b) = (sides[s].0 as usize, sides[s].1 as usize);
         let edge_vertex = positions.len() as u32;
         for side in &sides[s..e] {
-            side_edge[side.3 as usize] = edge_vertex;
+            side_edge[side.2 as usize] = edge_vertex;
         }
         let mid = std::array::from_fn(|k| 0.5 * (p[a][k] + p[b][k]));
         let new = match (scheme, e - s) {
             (Subdivision::Loop, 2) => {
-                let (c, d) = (sides[s].2 as usize, sides[s + 1].2 as usize);
+                let (c, d) = (
+                    opposite(sides[s].2) as usize,
+                    opposite(sides[s + 1].2) as usize,
+                );
                 std::array::from_fn(|k| 0.375 * (p[a][k] + p[b][k]) + 0.125 * (p[c][k] + p[d][k]))
             }
             _ => mid,

@@ -116,18 +116,7 @@ impl HalfedgeMesh {
 
         // Group the 3·#F corner sides by undirected edge; sorting makes edge numbers
         // deterministic and independent of face order.
-        let mut sides: Vec<(u32, u32, u32)> = Vec::with_capacity(3 * n_faces);
-        for (f, t) in triangles.iter().enumerate() {
-            for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                sides.push((
-                    a.min(b),
-                    a.max(b),
-                    u32::try_from(3 * f + i).expect("too many faces"),
-                ));
-            }
-        }
-        sides.sort_unstable();
+        let sides = sorted_sides(triangles, n_vertices);
 
         let mut groups: Vec<(usize, usize)> = Vec::new();
         let mut start = 0;
@@ -698,6 +687,42 @@ impl HalfedgeMesh {
         }
         Ok(())
     }
+}
+
+/// The sides of all faces as `(lo, hi, side)`, where side `3f + i` runs from corner `i` to
+/// corner `i + 1` of face `f` and `lo < hi` are its endpoints, sorted lexicographically.
+///
+/// A counting sort by `lo` followed by sorts of the (valence-sized) buckets: O(#F) for bounded
+/// valence, several times faster than one comparison sort of all 3·#F sides on large meshes.
+/// Precondition: every index is `< n_vertices`, and `3 · #F` fits in `u32`.
+pub(crate) fn sorted_sides(triangles: &[[u32; 3]], n_vertices: usize) -> Vec<(u32, u32, u32)> {
+    assert!(
+        3 * triangles.len() < u32::MAX as usize,
+        "too many faces for u32 side ids"
+    );
+    let mut start = vec![0usize; n_vertices + 1];
+    for t in triangles {
+        for i in 0..3 {
+            start[t[i].min(t[(i + 1) % 3]) as usize + 1] += 1;
+        }
+    }
+    for v in 0..n_vertices {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut sides = vec![(0u32, 0u32, 0u32); 3 * triangles.len()];
+    for (f, t) in triangles.iter().enumerate() {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let lo = a.min(b) as usize;
+            sides[fill[lo]] = (a.min(b), a.max(b), (3 * f + i) as u32);
+            fill[lo] += 1;
+        }
+    }
+    for v in 0..n_vertices {
+        sides[start[v]..start[v + 1]].sort_unstable();
+    }
+    sides
 }
 
 /// Iterator over the halfedges leaving a vertex, from [`HalfedgeMesh::outgoing_halfedges`].
