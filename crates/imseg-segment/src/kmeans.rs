@@ -3,7 +3,9 @@
 //! References: S. Lloyd, "Least squares quantization in PCM", IEEE Trans. Inf. Theory 1982
 //! (the iteration); the seed paper, Sec. 4.1 ("we use the mutually furthest apart points as
 //! initial seeds"); T. Gonzalez, "Clustering to minimize the maximum intercluster distance",
-//! TCS 1985 (the furthest-first traversal used for those seeds).
+//! TCS 1985 (the furthest-first traversal used for those seeds); G. Hamerly, "Making k-means
+//! even faster", SDM 2010 (the bounds that skip distance computations without changing the
+//! result).
 //!
 //! # Determinism
 //!
@@ -28,11 +30,19 @@ pub struct KMeansConfig {
     /// Maximum number of assignment passes. Default 300. If the assignment still changes after
     /// this many passes, the result has `converged == false`.
     pub max_iter: usize,
+    /// Skip distance computations that Hamerly's bounds prove unnecessary (default true). The
+    /// bounds are tested with a safety margin far above floating-point rounding, so the result
+    /// is bit-identical with and without pruning; only the time differs (late passes, where few
+    /// points move, cost O(n·d) instead of O(n·k·d)).
+    pub prune: bool,
 }
 
 impl Default for KMeansConfig {
     fn default() -> Self {
-        Self { max_iter: 300 }
+        Self {
+            max_iter: 300,
+            prune: true,
+        }
     }
 }
 
@@ -42,7 +52,9 @@ impl Default for KMeansConfig {
 pub struct Clustering {
     /// Cluster of each point, `n` entries in `0..k`.
     pub labels: Vec<u32>,
-    /// Cluster centres, row-major `k × d`: the (weighted) mean of the points of each cluster.
+    /// Cluster centres, row-major `k × d`: the (weighted) mean of the points of each cluster
+    /// (kept by incremental sums, so equal to a recomputed mean up to rounding, ~1e-15
+    /// relative; a cluster re-seeded in the last update sits at its seed point instead).
     pub centroids: Vec<f64>,
     /// Number of assignment passes performed (the last one found no change when converged).
     pub iterations: usize,
@@ -85,7 +97,8 @@ pub fn kmeans(
 ///    from its current centroid (ties to the lowest index; a point is used for at most one
 ///    re-seed per pass), so k clusters are always returned.
 ///
-/// Cost: O(n·k·d) per pass, parallel over fixed chunks (see the module docs).
+/// Cost: O(n·k·d) per pass at worst, parallel over fixed chunks (see the module docs); with
+/// [`KMeansConfig::prune`] most points of the later passes cost O(d).
 ///
 /// # Errors
 /// [`SegmentError::ZeroDimension`], [`SegmentError::RaggedPoints`], [`SegmentError::Empty`],
@@ -112,35 +125,38 @@ fn run(
 ) -> Result<Clustering, SegmentError> {
     let n = validate(points, d, k, weights)?;
     let mut centroids = furthest_point_seeds(points, d, k, weights)?;
-    let mut labels: Vec<u32> = Vec::new();
+    let scale = points.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut state = State::new(n, d, k, scale);
     let mut iterations = 0;
     let mut converged = false;
     let mut reseeded = 0;
 
     while iterations < config.max_iter {
+        let first = iterations == 0;
         iterations += 1;
-        let pass = assign(points, d, k, &centroids, weights, &labels);
-        let first = labels.is_empty();
-        labels = pass.labels;
-        if !first && pass.changed == 0 {
-            converged = true;
-            break;
-        }
-        reseeded += update_centroids(
+        let changed = assign(
             points,
             d,
             k,
-            &labels,
-            &pass.dist,
-            &pass.sums,
-            &pass.mass,
-            &mut centroids,
+            &centroids,
+            weights,
+            &mut state,
+            first,
+            config.prune,
         );
+        if !first && changed == 0 {
+            converged = true;
+            break;
+        }
+        let old = centroids.clone();
+        reseeded += update_centroids(points, d, k, &state, &mut centroids);
+        state.schedule_loosening(&old, &centroids, d, k);
     }
-    if labels.is_empty() {
+    if iterations == 0 {
         // max_iter == 0: report the seeds and the assignment to them.
-        labels = assign(points, d, k, &centroids, weights, &labels).labels;
+        assign(points, d, k, &centroids, weights, &mut state, true, false);
     }
+    let labels = state.labels;
     debug_assert_eq!(labels.len(), n);
     let inertia = inertia(points, d, &centroids, &labels, weights);
     Ok(Clustering {
@@ -285,82 +301,216 @@ fn furthest_point_seeds(
     Ok(seeds)
 }
 
-struct Pass {
+/// Safety margin of the pruning tests: a distance computation is skipped only if the bound
+/// decides the nearest centroid with room to spare for floating-point rounding in the bounds
+/// and in the distances themselves, so pruning never changes a label (see
+/// [`KMeansConfig::prune`]).
+#[derive(Clone, Copy)]
+struct Margin {
+    /// Absolute slack: rounding of `x − c` is relative to the coordinates, not the distance.
+    eta: f64,
+}
+
+impl Margin {
+    fn new(scale: f64) -> Self {
+        Self { eta: 1e-10 * scale }
+    }
+    /// Whether `u` (an upper bound on the distance to the assigned centroid) is certainly below
+    /// `m` (a lower bound on the distance to every other centroid).
+    #[inline]
+    fn certainly_below(self, u: f64, m: f64) -> bool {
+        u * (1.0 + 1e-9) + self.eta < m * (1.0 - 1e-9)
+    }
+}
+
+/// Per-point assignment state: Hamerly's bounds (G. Hamerly, "Making k-means even faster",
+/// SDM 2010). `upper[i]` bounds the distance from point i to its centroid from above,
+/// `lower[i]` the distance to every other centroid from below (plain, not squared, distances).
+/// The per-cluster sums are kept up to date incrementally: only points that change cluster
+/// touch them, so a pass in which few points move does not stream the whole point array.
+struct State {
     labels: Vec<u32>,
-    /// Squared distance of each point to its assigned centroid.
-    dist: Vec<f64>,
+    upper: Vec<f64>,
+    lower: Vec<f64>,
+    margin: Margin,
     /// Per-cluster weighted coordinate sums, `k × d`.
     sums: Vec<f64>,
     /// Per-cluster total weight.
     mass: Vec<f64>,
-    changed: usize,
+    /// Per-cluster point count (emptiness is decided on counts, never on rounded masses).
+    count: Vec<usize>,
+    /// Bound corrections for the centroid moves of the last update, applied lazily by the next
+    /// pass: own move per cluster, and (cluster, largest move, second-largest move).
+    moved: Vec<f64>,
+    far: (usize, f64, f64),
 }
 
-/// One assignment pass with per-chunk accumulators merged in chunk order.
+impl State {
+    fn new(n: usize, d: usize, k: usize, scale: f64) -> Self {
+        Self {
+            labels: vec![0; n],
+            upper: vec![f64::INFINITY; n],
+            lower: vec![0.0; n],
+            margin: Margin::new(scale),
+            sums: vec![0.0; k * d],
+            mass: vec![0.0; k],
+            count: vec![0; k],
+            moved: vec![0.0; k],
+            far: (0, 0.0, 0.0),
+        }
+    }
+
+    /// After centroids moved from `old` to `new`: the triangle inequality keeps the bounds valid
+    /// if the upper bound grows by the own centroid's move and the lower bound shrinks by the
+    /// largest move of any other centroid. Recorded here, applied per point in [`assign`].
+    fn schedule_loosening(&mut self, old: &[f64], new: &[f64], d: usize, k: usize) {
+        self.moved = (0..k)
+            .map(|c| dist2(&old[c * d..(c + 1) * d], &new[c * d..(c + 1) * d]).sqrt())
+            .collect();
+        let (mut first, mut second) = ((0usize, f64::NEG_INFINITY), f64::NEG_INFINITY);
+        for (c, &m) in self.moved.iter().enumerate() {
+            if m > first.1 {
+                second = first.1;
+                first = (c, m);
+            } else if m > second {
+                second = m;
+            }
+        }
+        self.far = (first.0, first.1, second.max(0.0));
+    }
+}
+
+/// Per-chunk changes to the cluster accumulators (allocated only if a point of the chunk moved).
+struct Delta {
+    sums: Vec<f64>,
+    mass: Vec<f64>,
+    count: Vec<i64>,
+}
+
+impl Delta {
+    fn new(k: usize, d: usize) -> Self {
+        Self {
+            sums: vec![0.0; k * d],
+            mass: vec![0.0; k],
+            count: vec![0; k],
+        }
+    }
+    fn add(&mut self, c: usize, p: &[f64], w: f64, sign: f64) {
+        let d = p.len();
+        self.mass[c] += sign * w;
+        self.count[c] += sign as i64;
+        for (s, x) in self.sums[c * d..(c + 1) * d].iter_mut().zip(p) {
+            *s += sign * w * x;
+        }
+    }
+}
+
+/// Nearest and second-nearest centroid of `p` by squared distance (ties to the lowest index).
+#[inline]
+fn nearest_two(p: &[f64], centroids: &[f64], d: usize) -> (usize, f64, f64) {
+    let (mut best, mut best_d, mut second_d) = (0usize, f64::INFINITY, f64::INFINITY);
+    for (cl, cen) in centroids.chunks_exact(d).enumerate() {
+        let dd = dist2(p, cen);
+        if dd < best_d {
+            second_d = best_d;
+            best_d = dd;
+            best = cl;
+        } else if dd < second_d {
+            second_d = dd;
+        }
+    }
+    (best, best_d, second_d)
+}
+
+/// One assignment pass; returns the number of points that changed cluster. With `prune`, a
+/// point's distances are only computed when its bounds cannot certify its current centroid.
+/// Accumulator changes are collected per fixed chunk and merged in chunk order.
+#[allow(clippy::too_many_arguments)]
 fn assign(
     points: &[f64],
     d: usize,
     k: usize,
     centroids: &[f64],
     weights: Option<&[f64]>,
-    previous: &[u32],
-) -> Pass {
-    let n = points.len() / d;
-    let mut labels = vec![0u32; n];
-    let mut dist = vec![0.0; n];
-    let partials: Vec<(Vec<f64>, Vec<f64>, usize)> = points
+    state: &mut State,
+    first: bool,
+    prune: bool,
+) -> usize {
+    // Half the distance from each centroid to its nearest other centroid: a point closer than
+    // that to its own centroid cannot be closer to any other (triangle inequality).
+    let half_sep: Vec<f64> = (0..k)
+        .map(|a| {
+            let ca = &centroids[a * d..(a + 1) * d];
+            (0..k)
+                .filter(|&b| b != a)
+                .map(|b| dist2(ca, &centroids[b * d..(b + 1) * d]))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+                * 0.5
+        })
+        .collect();
+    let margin = state.margin;
+    let moved = &state.moved;
+    let far = state.far;
+    let deltas: Vec<(Option<Delta>, usize)> = points
         .par_chunks(CHUNK_POINTS * d)
-        .zip(labels.par_chunks_mut(CHUNK_POINTS))
-        .zip(dist.par_chunks_mut(CHUNK_POINTS))
+        .zip(state.labels.par_chunks_mut(CHUNK_POINTS))
+        .zip(state.upper.par_chunks_mut(CHUNK_POINTS))
+        .zip(state.lower.par_chunks_mut(CHUNK_POINTS))
         .enumerate()
-        .map(|(c, ((chunk, lab), dst))| {
-            let mut sums = vec![0.0; k * d];
-            let mut mass = vec![0.0; k];
+        .map(|(c, (((chunk, lab), up), lo))| {
+            let mut delta: Option<Delta> = None;
             let mut changed = 0;
             for (j, p) in chunk.chunks_exact(d).enumerate() {
                 let i = c * CHUNK_POINTS + j;
-                let mut best = 0usize;
-                let mut best_d = f64::INFINITY;
-                for (cl, cen) in centroids.chunks_exact(d).enumerate() {
-                    let dd = dist2(p, cen);
-                    if dd < best_d {
-                        best_d = dd;
-                        best = cl;
+                let old = lab[j] as usize;
+                if !first {
+                    up[j] += moved[old];
+                    lo[j] -= if old == far.0 { far.2 } else { far.1 };
+                }
+                if prune && !first {
+                    let m = half_sep[old].max(lo[j]);
+                    if margin.certainly_below(up[j], m) {
+                        continue;
+                    }
+                    up[j] = dist2(p, &centroids[old * d..(old + 1) * d]).sqrt();
+                    if margin.certainly_below(up[j], m) {
+                        continue;
                     }
                 }
-                lab[j] = best as u32;
-                dst[j] = best_d;
-                if previous.get(i).is_some_and(|&l| l != best as u32) {
-                    changed += 1;
-                }
-                let w = weights.map_or(1.0, |w| w[i]);
-                mass[best] += w;
-                for (s, x) in sums[best * d..(best + 1) * d].iter_mut().zip(p) {
-                    *s += w * x;
+                let (best, best_d, second_d) = nearest_two(p, centroids, d);
+                up[j] = best_d.sqrt();
+                lo[j] = second_d.sqrt();
+                if first || best != old {
+                    let w = weights.map_or(1.0, |w| w[i]);
+                    let dl = delta.get_or_insert_with(|| Delta::new(k, d));
+                    if !first {
+                        dl.add(old, p, w, -1.0);
+                        changed += 1;
+                    }
+                    dl.add(best, p, w, 1.0);
+                    lab[j] = best as u32;
                 }
             }
-            (sums, mass, changed)
+            (delta, changed)
         })
         .collect();
-    let mut sums = vec![0.0; k * d];
-    let mut mass = vec![0.0; k];
     let mut changed = 0;
-    for (s, m, c) in partials {
-        for (a, b) in sums.iter_mut().zip(&s) {
-            *a += b;
-        }
-        for (a, b) in mass.iter_mut().zip(&m) {
-            *a += b;
-        }
+    for (delta, c) in deltas {
         changed += c;
+        if let Some(dl) = delta {
+            for (a, b) in state.sums.iter_mut().zip(&dl.sums) {
+                *a += b;
+            }
+            for (a, b) in state.mass.iter_mut().zip(&dl.mass) {
+                *a += b;
+            }
+            for (a, b) in state.count.iter_mut().zip(&dl.count) {
+                *a = (*a as i64 + b) as usize;
+            }
+        }
     }
-    Pass {
-        labels,
-        dist,
-        sums,
-        mass,
-        changed,
-    }
+    changed
 }
 
 /// Moves centroids to their cluster means; re-seeds empty clusters. Returns the re-seed count.
@@ -368,25 +518,39 @@ fn update_centroids(
     points: &[f64],
     d: usize,
     k: usize,
-    labels: &[u32],
-    dist: &[f64],
-    sums: &[f64],
-    mass: &[f64],
+    state: &State,
     centroids: &mut [f64],
 ) -> usize {
+    let mean = |c: usize, centroids: &mut [f64]| {
+        for (x, s) in centroids[c * d..(c + 1) * d]
+            .iter_mut()
+            .zip(&state.sums[c * d..(c + 1) * d])
+        {
+            *x = s / state.mass[c];
+        }
+    };
+    if state.count.iter().all(|&n| n > 0) {
+        for c in 0..k {
+            mean(c, centroids);
+        }
+        return 0;
+    }
+    // Rare: exact distances of every point to its (old) centroid, for the re-seed choice.
+    let dist: Vec<f64> = points
+        .par_chunks(d)
+        .zip(state.labels.par_iter())
+        .map(|(p, &l)| dist2(p, &centroids[l as usize * d..(l as usize + 1) * d]))
+        .collect();
     let mut reseeded = 0;
-    let mut used = vec![false; labels.len()];
+    let mut used = vec![false; state.labels.len()];
     for c in 0..k {
-        let row = &mut centroids[c * d..(c + 1) * d];
-        if mass[c] > 0.0 {
-            for (x, s) in row.iter_mut().zip(&sums[c * d..(c + 1) * d]) {
-                *x = s / mass[c];
-            }
-        } else if let Some((i, _)) = argmax_lowest(dist, &used) {
+        if state.count[c] > 0 {
+            mean(c, centroids);
+        } else if let Some((i, _)) = argmax_lowest(&dist, &used) {
             // The point worst served by its centroid becomes the new centre: this splits the
             // loosest cluster and is the usual deterministic repair of an empty cluster.
             used[i] = true;
-            row.copy_from_slice(&points[i * d..(i + 1) * d]);
+            centroids[c * d..(c + 1) * d].copy_from_slice(&points[i * d..(i + 1) * d]);
             reseeded += 1;
         }
     }

@@ -126,6 +126,41 @@ fn bit_identical_on_any_thread_count() {
 }
 
 #[test]
+fn pruning_never_changes_the_result() {
+    // Overlapping blobs need many passes, so the bounds skip most distance computations; the
+    // result must be bit-identical to plain Lloyd, with and without weights.
+    let centres = [
+        [0.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0],
+        [0.0, 2.0, 0.0],
+        [1.0, 1.0, 2.0],
+    ];
+    let (pts, _) = blobs(&centres, 3000, 1.5, 17);
+    let weights: Vec<f64> = (0..pts.len() / 3).map(|i| 1.0 + (i % 7) as f64).collect();
+    let mut plain = KMeansConfig::default();
+    plain.prune = false;
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for w in [None, Some(&weights[..])] {
+        for k in [1, 3, 7] {
+            let run = |cfg: &KMeansConfig| match w {
+                None => kmeans(&pts, 3, k, cfg).unwrap(),
+                Some(w) => kmeans_weighted(&pts, 3, k, w, cfg).unwrap(),
+            };
+            let fast = run(&KMeansConfig::default());
+            let slow = run(&plain);
+            assert!(slow.iterations > 3 || k == 1, "k = {k}: too easy a case");
+            assert_eq!(fast.labels, slow.labels, "k = {k}");
+            assert_eq!(bits(&fast.centroids), bits(&slow.centroids));
+            assert_eq!(fast.inertia.to_bits(), slow.inertia.to_bits());
+            assert_eq!(
+                (fast.iterations, fast.converged),
+                (slow.iterations, slow.converged)
+            );
+        }
+    }
+}
+
+#[test]
 fn furthest_apart_seeds_with_k_equal_n() {
     // k = n: every point is its own cluster and the inertia is exactly 0.
     let pts = [0.0, 0.0, 5.0, 1.0, -3.0, 2.0, 4.0, 4.0];
