@@ -2,16 +2,32 @@
 //!
 //! The crate takes a mesh from a file to a validated, manifold halfedge structure:
 //!
-//! 1. **Read** a [`TriangleSoup`] with `io` (OBJ, OFF, PLY ASCII/binary, `.gz`).
-//! 2. **Clean** it with `clean()`: weld, drop degenerate and duplicate faces,
-//!    drop unreferenced vertices, split or reject non-manifold elements. A `CleanReport`
-//!    counts every repair and keeps the index maps back to the input numbering.
-//! 3. **Build** a `HalfedgeMesh`: connectivity only, with implicit twins (`h ^ 1`) and a
-//!    `validate()` that checks the written invariants. Geometry (positions) stays beside it.
-//! 4. **Query**: one-rings, boundary loops, components, Euler characteristic and genus, face
-//!    areas, normals, corner angles and cotangents.
+//! 1. **Read** a [`TriangleSoup`] with [`io`] (OBJ, OFF, PLY ASCII/binary, `.gz`).
+//! 2. **Clean** it with [`clean()`]: weld (opt-in), drop degenerate and duplicate faces, split or
+//!    reject non-manifold edges and vertices, orient every component consistently (and closed
+//!    ones outwards), drop unreferenced vertices. The [`CleanReport`] counts every repair and
+//!    keeps the index maps back to the input numbering.
+//! 3. **Build** a [`HalfedgeMesh`] with [`HalfedgeMesh::from_triangles`]: connectivity only,
+//!    with implicit twins (`h ^ 1`), boundary halfedges, and a [`HalfedgeMesh::validate`] that
+//!    checks the invariants written in [`mesh`]. Positions stay beside it as `&[[f64; 3]]`.
+//! 4. **Query**: next / prev / twin / tail / tip / face, one-ring iterators, boundary loops,
+//!    components, Euler characteristic and genus per component; [`geometry`] has face areas,
+//!    normals, corner angles and cotangents over plain `(positions, triangles)`.
 //!
-//! `generators` makes icospheres, tori, grids and 1-to-4 subdivisions for tests and benchmarks.
+//! [`generators`] makes icospheres, tori, grids, a tetrahedron, a cube, a Möbius strip and 1-to-4
+//! subdivisions (midpoint or Loop) for tests and benchmarks.
+//!
+//! ```
+//! use imseg_halfedge::{clean, generators, CleanConfig, HalfedgeMesh};
+//!
+//! let soup = generators::torus(2.0, 0.5, 32, 16);
+//! let cleaned = clean(&soup, &CleanConfig::default())?;
+//! assert!(cleaned.report.is_clean());
+//! let mesh = HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles)?;
+//! mesh.validate()?;
+//! assert_eq!(mesh.genus(), vec![Some(1)]);
+//! # Ok::<(), imseg_halfedge::MeshError>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod clean;

@@ -4,7 +4,7 @@
 ///
 /// Positions are `f64` in the file's own units. Triangles index into `positions`; nothing is
 /// guaranteed about them (indices may be out of range, repeated or duplicated), which is what
-/// [`crate::clean`] is for. Faces keep the order of the file, so per-face labels (PSB `.seg`
+/// [`crate::clean()`] is for. Faces keep the order of the file, so per-face labels (PSB `.seg`
 /// files) line up with face numbers in the input.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriangleSoup {
