@@ -385,6 +385,38 @@ impl HalfedgeMesh {
         HalfedgeId(self.face_he[f.idx()])
     }
 
+    /// The three halfedges of face `f`: element `i` runs from corner `i` to corner `i + 1`
+    /// (mod 3) of `triangles()[f]`, so it is opposite corner `i + 2`.
+    #[inline]
+    #[must_use]
+    pub fn face_halfedges(&self, f: FaceId) -> [HalfedgeId; 3] {
+        let h0 = self.face_halfedge(f);
+        let h1 = self.next(h0);
+        [h0, h1, self.next(h1)]
+    }
+
+    /// The faces on the two sides of edge `e`: of halfedge `2e` (from the lower to the higher
+    /// vertex) and of `2e + 1`; one is `None` on a boundary edge.
+    #[inline]
+    #[must_use]
+    pub fn edge_faces(&self, e: EdgeId) -> [Option<FaceId>; 2] {
+        let h = e.halfedge();
+        [self.face(h), self.face(h.twin())]
+    }
+
+    /// The corner of `face(h)` opposite `h`, or `None` for a boundary halfedge.
+    #[inline]
+    #[must_use]
+    pub fn opposite_vertex(&self, h: HalfedgeId) -> Option<VertexId> {
+        self.face(h).map(|_| self.tip(self.next(h)))
+    }
+
+    /// The halfedge from `a` to `b`, if they are joined by an edge. O(valence of `a`).
+    #[must_use]
+    pub fn find_halfedge(&self, a: VertexId, b: VertexId) -> Option<HalfedgeId> {
+        self.outgoing_halfedges(a).find(|&h| self.tip(h) == b)
+    }
+
     /// The three corners of face `f` in their listed (counter-clockwise) order.
     #[inline]
     #[must_use]
@@ -778,6 +810,24 @@ mod tests {
         assert_eq!(m.edge_vertices(EdgeId(2)), [VertexId(0), VertexId(3)]);
         assert!(!m.is_boundary_edge(EdgeId(1)));
         assert!(m.is_boundary_edge(EdgeId(0)));
+    }
+
+    #[test]
+    fn face_and_edge_accessors() {
+        let m = square();
+        let hs = m.face_halfedges(FaceId(1));
+        assert_eq!(
+            hs.map(|h| m.tail(h)),
+            [VertexId(0), VertexId(2), VertexId(3)]
+        );
+        assert_eq!(m.opposite_vertex(hs[0]), Some(VertexId(3)));
+        let h02 = m.find_halfedge(VertexId(0), VertexId(2)).unwrap();
+        assert_eq!(h02.edge(), EdgeId(1));
+        assert_eq!(m.edge_faces(EdgeId(1)), [Some(FaceId(1)), Some(FaceId(0))]);
+        assert_eq!(m.find_halfedge(VertexId(1), VertexId(3)), None);
+        let h10 = m.find_halfedge(VertexId(1), VertexId(0)).unwrap();
+        assert_eq!(m.opposite_vertex(h10), None);
+        assert_eq!(m.edge_faces(EdgeId(0)), [Some(FaceId(0)), None]);
     }
 
     #[test]

@@ -739,3 +739,33 @@ fn inside_out_closed_components_are_reversed() {
             .is_clean()
     );
 }
+
+#[test]
+fn loop_reproduces_planar_regular_grids_and_symmetry() {
+    // On a regular grid every Loop stencil is symmetric, so Loop equals midpoint subdivision
+    // except at the four corners, which the boundary rule pulls inwards by 1/8 of an edge.
+    let (nx, ny) = (4, 3);
+    let g = grid(nx, ny, 4.0, 3.0, 0.0, 0);
+    let lp = subdivide(&g, Subdivision::Loop);
+    let mid = subdivide(&g, Subdivision::Midpoint);
+    assert_eq!(lp.triangles, mid.triangles);
+    let corners = [0, nx, ny * (nx + 1), (ny + 1) * (nx + 1) - 1];
+    for (v, (a, b)) in lp.positions.iter().zip(&mid.positions).enumerate() {
+        let d = (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max);
+        if corners.contains(&v) {
+            assert!((d - 0.125).abs() < 1e-14, "corner v{v} moved by {d}");
+        } else {
+            assert!(d < 1e-14, "v{v} moved by {d}");
+        }
+    }
+    // Loop keeps the icosahedron's symmetry: old vertices share one radius, new ones another.
+    let s = subdivide(&icosphere(0), Subdivision::Loop);
+    let r: Vec<f64> = s
+        .positions
+        .iter()
+        .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
+        .collect();
+    assert!(r[..12].iter().all(|x| (x - r[0]).abs() < 1e-14));
+    assert!(r[12..].iter().all(|x| (x - r[12]).abs() < 1e-14));
+    assert!(r[0] < 1.0 && r[12] < 1.0, "Loop shrinks convex shapes");
+}
