@@ -16,39 +16,13 @@
 //! The structure is meshoptimizer-like rather than a halfedge: a face array with tombstones
 //! and per-vertex incident-face lists, which makes a collapse a few list edits.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use rayon::prelude::*;
 
 use crate::config::DecimateConfig;
 use crate::geometry::{area_normal, dot, norm2, sub, triangle_quality};
+use crate::heap::{CandidateQueue, Entry};
 use crate::quadric::{Placement, Quadric, place};
 use crate::topology::Topology;
-
-/// A heap entry: edge `(a, b)`, `a < b`, with the versions of both endpoints when pushed.
-/// Ordered so that `BinaryHeap` pops the smallest cost first, ties by `(a, b)`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Entry {
-    /// `f64::to_bits` of a non-negative cost, which orders like the value.
-    cost_bits: u64,
-    a: u32,
-    b: u32,
-    version_a: u32,
-    version_b: u32,
-}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        (other.cost_bits, other.a, other.b).cmp(&(self.cost_bits, self.a, self.b))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
 
 /// Counters of one collapse sequence.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -90,13 +64,17 @@ pub(crate) struct Collapser<'c> {
     vertex_faces: Vec<Vec<u32>>,
     vertex_alive: Vec<bool>,
     boundary: Vec<bool>,
-    version: Vec<u32>,
+    /// Collapse counter at the last change of each vertex (heap entries pushed earlier are
+    /// stale).
+    modified: Vec<u32>,
+    /// Collapses so far in this sequence (the clock of `modified`).
+    clock: u32,
     /// Vertex a removed vertex was merged into (itself while alive).
     parent: Vec<u32>,
     mark: Vec<u32>,
     stamp: u32,
     n_alive: usize,
-    heap: BinaryHeap<Entry>,
+    heap: CandidateQueue,
     counters: Counters,
 }
 
@@ -166,12 +144,13 @@ impl<'c> Collapser<'c> {
             vertex_faces,
             vertex_alive: vec![true; n],
             boundary: topo.boundary_vertex.clone(),
-            version: vec![0; n],
+            modified: vec![0; n],
+            clock: 0,
             parent: (0..n as u32).collect(),
             mark: vec![0; n],
             stamp: 0,
             n_alive: n,
-            heap: BinaryHeap::new(),
+            heap: CandidateQueue::default(),
             counters: Counters::default(),
         };
         c.push_all_edges();
@@ -207,11 +186,11 @@ impl<'c> Collapser<'c> {
         let (a, b) = if a < b { (a, b) } else { (b, a) };
         let (cost, _) = self.evaluate(a, b);
         Entry {
-            cost_bits: cost.to_bits(),
+            // f32 keeps entries at 16 bytes; ties are broken by the ids.
+            cost: (cost as f32).to_bits(),
             a,
             b,
-            version_a: self.version[a as usize],
-            version_b: self.version[b as usize],
+            time: self.clock,
         }
     }
 
@@ -241,7 +220,7 @@ impl<'c> Collapser<'c> {
             })
             .collect();
         let entries: Vec<Entry> = edges.par_iter().map(|&(a, b)| self.entry(a, b)).collect();
-        self.heap = BinaryHeap::from(entries);
+        self.heap = CandidateQueue::new(entries);
     }
 
     fn next_stamp(&mut self) -> u32 {
@@ -400,7 +379,8 @@ impl<'c> Collapser<'c> {
         let qr = self.quadric[r];
         self.quadric[k].add_assign(&qr);
         self.boundary[k] |= self.boundary[r];
-        self.version[k] = self.version[k].wrapping_add(1);
+        self.clock += 1;
+        self.modified[k] = self.clock;
         self.vertex_alive[r] = false;
         self.parent[r] = keep;
         self.n_alive -= 1;
@@ -432,22 +412,29 @@ impl<'c> Collapser<'c> {
         loop {
             let mut collapsed_this_pass = 0usize;
             while self.n_alive > target_vertices {
-                let Some(e) = self.heap.pop() else { break };
+                let (alive, modified) = (&self.vertex_alive, &self.modified);
+                let Some(e) = self.heap.pop(|e| {
+                    !alive[e.a as usize]
+                        || !alive[e.b as usize]
+                        || modified[e.a as usize] > e.time
+                        || modified[e.b as usize] > e.time
+                }) else {
+                    break;
+                };
                 let (a, b) = (e.a, e.b);
                 if !self.vertex_alive[a as usize]
                     || !self.vertex_alive[b as usize]
-                    || self.version[a as usize] != e.version_a
-                    || self.version[b as usize] != e.version_b
+                    || self.modified[a as usize] > e.time
+                    || self.modified[b as usize] > e.time
                 {
                     continue;
                 }
-                let cost = f64::from_bits(e.cost_bits);
+                let (cost, placement) = self.evaluate(a, b);
                 if cost > max_cost {
                     // Everything left costs more: the error target is met.
                     self.heap.push(e);
                     return target_vertices == 0;
                 }
-                let (_, placement) = self.evaluate(a, b);
                 let verdict = self
                     .check_link(a, b)
                     .and_then(|()| self.check_geometry(a, b, placement.position));

@@ -42,8 +42,10 @@
 mod collapse;
 mod config;
 mod decimate;
+mod distance;
 mod error;
 mod geometry;
+mod heap;
 mod meshopt_backend;
 mod prolongation;
 mod quadric;
@@ -54,5 +56,6 @@ pub use decimate::{
     DecimateReport, Decimation, decimate, decimate_levels, decimate_levels_triangles,
     decimate_triangles,
 };
+pub use distance::point_to_surface_distances;
 pub use error::DecimateError;
 pub use prolongation::{prolongation, representative_prolongation};

@@ -30,10 +30,10 @@ pub(crate) struct ProjectionStats {
 
 /// One row of `P`: up to three `(coarse vertex, weight)` pairs.
 #[derive(Debug, Clone, Copy)]
-struct Hit {
+pub(crate) struct Hit {
     face: u32,
     weights: [f64; 3],
-    dist2: f64,
+    pub(crate) dist2: f64,
 }
 
 /// The prolongation `P` (#V_fine by #V_coarse, CSR) from a fine mesh to a coarse mesh.
@@ -259,7 +259,7 @@ fn local_hit(
 }
 
 /// A uniform grid over the coarse triangles' bounding boxes, for exact closest-point queries.
-struct TriangleGrid {
+pub(crate) struct TriangleGrid {
     lo: [f64; 3],
     cell: f64,
     dims: [usize; 3],
@@ -268,7 +268,7 @@ struct TriangleGrid {
 }
 
 impl TriangleGrid {
-    fn new(pos: &[[f64; 3]], tris: &[[u32; 3]]) -> Self {
+    pub(crate) fn new(pos: &[[f64; 3]], tris: &[[u32; 3]]) -> Self {
         let (lo, hi) = bounding_box(pos).unwrap_or(([0.0; 3], [0.0; 3]));
         let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
         let diag = (ext[0] * ext[0] + ext[1] * ext[1] + ext[2] * ext[2]).sqrt();
@@ -347,7 +347,7 @@ impl TriangleGrid {
 
     /// The closest coarse triangle point to `p`: rings of cells around `p`'s cell until the
     /// best distance is below the distance to any unvisited cell.
-    fn closest(&self, p: [f64; 3], pos: &[[f64; 3]], tris: &[[u32; 3]]) -> Hit {
+    pub(crate) fn closest(&self, p: [f64; 3], pos: &[[f64; 3]], tris: &[[u32; 3]]) -> Hit {
         let c = Self::cell_of_raw(p, self.lo, self.cell, self.dims);
         let max_ring = self.dims.iter().copied().max().unwrap_or(1);
         let mut best: Option<Hit> = None;
