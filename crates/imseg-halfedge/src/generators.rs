@@ -257,7 +257,10 @@ pub enum Subdivision {
 ///
 /// The output has `V + E` vertices (the first `V` are the input vertices, then one per
 /// undirected edge in order of the sorted endpoint pair) and `4F` faces. Works on any soup
-/// (open, non-manifold, several components).
+/// (open, non-manifold, several components). The subdivision of a valid
+/// [`crate::HalfedgeMesh`] is valid, with the same χ and genus, unless two faces share all
+/// three vertices (a two-face "pillow", which [`crate::clean()`] removes as a duplicate): their
+/// corner triangles would coincide.
 ///
 /// # Panics
 /// If a triangle index is out of range (clean the soup first).

@@ -623,6 +623,19 @@ fn check_cleaned(soup: &TriangleSoup, config: &CleanConfig) -> Result<(), MeshEr
             m.validate().expect("a built mesh validates");
             assert!((0..m.n_vertices()).all(|v| m.vertex_halfedge(VertexId::new(v)).is_some()));
             assert!(m.genus().iter().all(Option::is_some));
+            // 1-to-4 subdivision keeps the topology: V + E vertices, same χ and genus. (Two
+            // faces on the same three vertices, kept without `drop_duplicates`, would subdivide
+            // into duplicated corner triangles.)
+            if !config.drop_duplicates {
+                return Ok(());
+            }
+            let sub = subdivide(out, Subdivision::Loop);
+            let sm = HalfedgeMesh::from_triangles(sub.n_vertices(), &sub.triangles)
+                .expect("the subdivision of a valid mesh builds");
+            sm.validate().expect("the subdivision validates");
+            assert_eq!(sm.n_vertices(), m.n_vertices() + m.n_edges());
+            assert_eq!(sm.euler_characteristic(), m.euler_characteristic());
+            assert_eq!(sm.genus(), m.genus());
         }
         Err(e) => {
             // Only orientation can be left wrong, and only when not asked to fix it.
