@@ -178,6 +178,9 @@ pub struct Cleaned {
 ///   [`NonManifoldPolicy::Reject`];
 /// - [`MeshError::NonOrientable`]: a component cannot be oriented (only with `orient`);
 /// - [`MeshError::Empty`]: no face survives.
+///
+/// # Panics
+/// If `3 · #F` does not fit in `u32` (over 1.4 billion faces; ids are `u32`).
 pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshError> {
     let n_in = soup.positions.len();
     let mut report = CleanReport {

@@ -91,7 +91,8 @@ impl HalfedgeMesh {
     /// - [`MeshError::NonManifoldVertex`] for a vertex whose faces form several fans.
     ///
     /// # Panics
-    /// If the mesh has more than 2³¹ − 1 edges (halfedge ids overflow `u32`).
+    /// If `3 · #F` does not fit in `u32` (face corners and halfedges are `u32` ids; a caller
+    /// bug at over 1.4 billion faces).
     pub fn from_triangles(
         n_vertices: usize,
         triangles: &[[u32; 3]],
