@@ -671,7 +671,7 @@ fn orient(
             if flip[f] {
                 t.swap(1, 2);
             }
-            let [a, b, c] = t.map(|v| crate::geometry::sub(&o, &position(v)));
+            let [a, b, c] = t.map(|v| crate::geometry::vector(&o, &position(v)));
             six_v[r] += crate::geometry::dot(&a, &crate::geometry::cross(&b, &c));
         }
         for r in 0..n {

@@ -9,11 +9,11 @@
 //! is exact up to rounding for every angle and needs no trigonometry (Meyer, Desbrun, Schröder
 //! and Barr, "Discrete differential-geometry operators for triangulated 2-manifolds", 2003).
 
-/// `b - a`.
+/// The vector from point `from` to point `to`: `to − from`.
 #[inline]
 #[must_use]
-pub fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [b[0] - a[0], b[1] - a[1], b[2] - a[2]]
+pub fn vector(from: &[f64; 3], to: &[f64; 3]) -> [f64; 3] {
+    [to[0] - from[0], to[1] - from[1], to[2] - from[2]]
 }
 
 /// Cross product `u × v`.
@@ -45,7 +45,7 @@ pub fn norm(u: &[f64; 3]) -> f64 {
 #[inline]
 #[must_use]
 pub fn triangle_area(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> f64 {
-    0.5 * norm(&cross(&sub(a, b), &sub(a, c)))
+    0.5 * norm(&cross(&vector(a, b), &vector(a, c)))
 }
 
 fn corners(positions: &[[f64; 3]], t: &[u32; 3]) -> [[f64; 3]; 3] {
@@ -70,7 +70,7 @@ pub fn face_areas(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<f64> {
 #[must_use]
 pub fn face_normal(positions: &[[f64; 3]], triangle: &[u32; 3]) -> [f64; 3] {
     let [a, b, c] = corners(positions, triangle);
-    let n = cross(&sub(&a, &b), &sub(&a, &c));
+    let n = cross(&vector(&a, &b), &vector(&a, &c));
     let len = norm(&n);
     if len > 0.0 {
         n.map(|x| x / len)
@@ -116,7 +116,7 @@ pub fn bbox_diagonal(positions: &[[f64; 3]]) -> f64 {
         return 0.0;
     }
     let (lo, hi) = bounding_box(positions);
-    norm(&sub(&lo, &hi))
+    norm(&vector(&lo, &hi))
 }
 
 /// The interior angle in radians at each corner, `#F` entries of `[θ0, θ1, θ2]` where `θi` is
@@ -130,8 +130,8 @@ pub fn corner_angles(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f64
         .map(|t| {
             let p = corners(positions, t);
             std::array::from_fn(|i| {
-                let u = sub(&p[i], &p[(i + 1) % 3]);
-                let v = sub(&p[i], &p[(i + 2) % 3]);
+                let u = vector(&p[i], &p[(i + 1) % 3]);
+                let v = vector(&p[i], &p[(i + 2) % 3]);
                 norm(&cross(&u, &v)).atan2(dot(&u, &v))
             })
         })
@@ -152,13 +152,13 @@ pub fn corner_cotangents(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<
         .iter()
         .map(|t| {
             let p = corners(positions, t);
-            let twice_area = norm(&cross(&sub(&p[0], &p[1]), &sub(&p[0], &p[2])));
+            let twice_area = norm(&cross(&vector(&p[0], &p[1]), &vector(&p[0], &p[2])));
             if twice_area == 0.0 {
                 return [0.0; 3];
             }
             std::array::from_fn(|i| {
-                let u = sub(&p[i], &p[(i + 1) % 3]);
-                let v = sub(&p[i], &p[(i + 2) % 3]);
+                let u = vector(&p[i], &p[(i + 1) % 3]);
+                let v = vector(&p[i], &p[(i + 2) % 3]);
                 // |u × v| is twice the area from every corner; using the common value keeps
                 // the three cotangents consistent (they satisfy c0c1 + c1c2 + c2c0 = 1).
                 dot(&u, &v) / twice_area
