@@ -57,6 +57,8 @@ pub fn summarize(l: &Loaded) -> serde_json::Value {
             "non_manifold_edges_split": r.non_manifold_edges_split,
             "non_manifold_vertices_split": r.non_manifold_vertices_split,
             "faces_flipped": r.faces_flipped,
+            "components_reversed": r.components_reversed,
+            "vertices_added": r.vertices_added,
         },
     })
 }
