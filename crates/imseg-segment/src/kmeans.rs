@@ -597,6 +597,20 @@ mod tests {
     }
 
     #[test]
+    fn empty_cluster_is_reseeded_at_the_worst_served_point() {
+        // 1-D points 0, 1, 10 all in cluster 0 (centre 0); cluster 1 is empty. Cluster 0 moves
+        // to its mean 11/3; cluster 1 restarts at 10, the point furthest from its old centre.
+        let pts = [0.0, 1.0, 10.0];
+        let mut state = State::new(3, 1, 2, 10.0);
+        state.sums = vec![11.0, 0.0];
+        state.mass = vec![3.0, 0.0];
+        state.count = vec![3, 0];
+        let mut centroids = vec![0.0, 99.0];
+        assert_eq!(update_centroids(&pts, 1, 2, &state, &mut centroids), 1);
+        assert_eq!(centroids, vec![11.0 / 3.0, 10.0]);
+    }
+
+    #[test]
     fn seeds_are_furthest_first() {
         // 1-D points 0, 1, 2, 10: mean 3.25, furthest is 10; then 0 (distance 10); then 2
         // (min distance 2 to {10, 0}) before 1 (min distance 1).

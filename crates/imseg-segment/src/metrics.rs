@@ -249,7 +249,9 @@ pub fn evaluate_with(
     config: &MetricsConfig,
 ) -> Result<Metrics, SegmentError> {
     let prep = Prepared::new(positions, triangles, config)?;
-    prep.evaluate(pred, truth)
+    check_labels(triangles, pred, "predicted face labels")?;
+    let cut = prep.cut_field(pred);
+    prep.evaluate(pred, &cut, truth)
 }
 
 /// The metrics of `pred` averaged over several ground truths (as the benchmark averages over the
@@ -291,9 +293,11 @@ pub fn evaluate_many_with(
         });
     }
     let prep = Prepared::new(positions, triangles, config)?;
+    check_labels(triangles, pred, "predicted face labels")?;
+    let cut = prep.cut_field(pred);
     let all: Vec<Metrics> = truths
         .iter()
-        .map(|t| prep.evaluate(pred, t))
+        .map(|t| prep.evaluate(pred, &cut, t))
         .collect::<Result<_, _>>()?;
     let n = all.len() as f64;
     let mean = |f: fn(&Metrics) -> f64| all.iter().map(f).sum::<f64>() / n;
@@ -374,8 +378,24 @@ impl<'a> Prepared<'a> {
         })
     }
 
-    fn evaluate(&self, pred: &[u32], truth: &[u32]) -> Result<Metrics, SegmentError> {
-        check_labels(self.triangles, pred, "predicted face labels")?;
+    /// The cut of `pred` and the mesh-edge distance of every vertex to it (empty when there is
+    /// no cut), computed once per prediction.
+    fn cut_field(&self, pred: &[u32]) -> CutField {
+        let vertices = self.cut_vertices(pred);
+        let dist = if vertices.is_empty() {
+            Vec::new()
+        } else {
+            self.distances_from(&vertices)
+        };
+        CutField { vertices, dist }
+    }
+
+    fn evaluate(
+        &self,
+        pred: &[u32],
+        pred_cut: &CutField,
+        truth: &[u32],
+    ) -> Result<Metrics, SegmentError> {
         check_labels(self.triangles, truth, "ground-truth face labels")?;
         let table = Contingency::new(pred, truth, &self.area);
         let (ri_w, ham_w, ce_w) = match self.config.weighting {
@@ -393,7 +413,7 @@ impl<'a> Prepared<'a> {
             hamming_rf,
             gce,
             lce,
-            cut_discrepancy: self.cut_discrepancy(pred, truth),
+            cut_discrepancy: self.cut_discrepancy(pred_cut, truth),
         })
     }
 
@@ -436,13 +456,13 @@ impl<'a> Prepared<'a> {
         dist
     }
 
-    fn cut_discrepancy(&self, pred: &[u32], truth: &[u32]) -> Option<f64> {
-        let c1 = self.cut_vertices(pred);
+    fn cut_discrepancy(&self, pred_cut: &CutField, truth: &[u32]) -> Option<f64> {
+        let c1 = &pred_cut.vertices;
         let c2 = self.cut_vertices(truth);
         if c1.is_empty() || c2.is_empty() || self.avg_radius <= 0.0 {
             return None;
         }
-        let d_to_c1 = self.distances_from(&c1);
+        let d_to_c1 = &pred_cut.dist;
         let d_to_c2 = self.distances_from(&c2);
         let directed = |from: &[u32], dist: &[f64]| -> (f64, usize) {
             from.iter()
@@ -450,8 +470,8 @@ impl<'a> Prepared<'a> {
                 .filter(|d| d.is_finite())
                 .fold((0.0, 0), |(s, n), d| (s + d, n + 1))
         };
-        let (s12, n12) = directed(&c1, &d_to_c2);
-        let (s21, n21) = directed(&c2, &d_to_c1);
+        let (s12, n12) = directed(c1, &d_to_c2);
+        let (s21, n21) = directed(&c2, d_to_c1);
         let cd = match self.config.cut_average {
             CutAverage::Pooled => {
                 if n12 + n21 == 0 {
@@ -468,6 +488,12 @@ impl<'a> Prepared<'a> {
         };
         Some(cd / self.avg_radius)
     }
+}
+
+/// A segmentation's cut vertices and every vertex's distance to them along mesh edges.
+struct CutField {
+    vertices: Vec<u32>,
+    dist: Vec<f64>,
 }
 
 /// Min-heap entry for Dijkstra: ordered by distance (smallest first), then vertex.
