@@ -36,6 +36,69 @@ pub enum Command {
     Segment(SegmentArgs),
     /// Draw a mesh coloured by a segmentation into a PNG (software z-buffer, several views).
     Render(RenderArgs),
+    /// Princeton Segmentation Benchmark metrics of a predicted segmentation against one or
+    /// more ground truths: 1 − Rand Index, Hamming distance (Rm, Rf), GCE, LCE, Cut Discrepancy.
+    Eval(EvalArgs),
+    /// Segment every mesh in a folder (PSB layout `off/<id>.off` with `seg/<id>/*.seg`
+    /// understood), evaluate against ground truth where present, resumable, shardable.
+    Batch(BatchArgs),
+    /// Merge the JSON-lines summaries of one or more batch output folders into one table
+    /// (per-category and overall means).
+    #[command(name = "batch-report")]
+    BatchReport(BatchReportArgs),
+}
+
+/// `imseg eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The mesh the labels refer to (needed for face areas and cut distances).
+    #[arg(long)]
+    pub mesh: PathBuf,
+    /// The predicted per-face labels (.seg).
+    pub pred: PathBuf,
+    /// One or more ground-truth segmentations (.seg); metrics are averaged over them.
+    #[arg(required = true)]
+    pub truths: Vec<PathBuf>,
+    /// Print one JSON object on stdout instead of the human report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `imseg batch`.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// Folder of meshes (searched for .off/.obj/.ply[.gz]; PSB layout: `DIR/off/*.off`).
+    pub dir: PathBuf,
+    /// Output folder: per-model `.seg` and `.json`, plus `summary.jsonl`.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Segments per model: `auto`, `from-gt` (median segment count of the model's ground
+    /// truths, as the benchmark allows for methods that take k), or a number.
+    #[arg(short = 'k', long = "k", default_value = "auto")]
+    pub k: String,
+    /// Process only shard i of n (`i/n`, 0-based): the sorted file list is split
+    /// deterministically, so a cluster job array can run the shards anywhere.
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<String>,
+    /// Models processed at once.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    #[command(flatten)]
+    pub band: BandOptions,
+    /// Reproduce the paper exactly: no island merging.
+    #[arg(long)]
+    pub paper: bool,
+}
+
+/// `imseg batch-report`.
+#[derive(Debug, Args)]
+pub struct BatchReportArgs {
+    /// Batch output folders (each with a `summary.jsonl`).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Print one JSON object on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The axis drawn upwards in pictures.

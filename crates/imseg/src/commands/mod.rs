@@ -1,6 +1,8 @@
 //! One file per subcommand; `run` dispatches.
 
 mod band;
+mod batch;
+mod eval;
 mod info;
 mod options;
 mod render;
@@ -22,6 +24,9 @@ pub fn run(cli: Cli) -> CmdResult {
         Command::Band(args) => band::run(&args),
         Command::Segment(args) => segment::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Eval(args) => eval::run(&args),
+        Command::Batch(args) => batch::run(&args),
+        Command::BatchReport(args) => batch::report(&args),
     }
 }
 
