@@ -126,6 +126,16 @@ pub fn count_zero_eigenvalues(band: &[f64]) -> usize {
 /// [`count_zero_eigenvalues`] (k must be at least the number of components) and B the band
 /// length (λ_k must exist). An empty clipped range gives an empty list.
 ///
+/// # Example
+/// ```
+/// use imseg_segment::gaps::{GapRule, rank_gaps};
+/// // A connected mesh (λ_0 = 0) whose first four eigenvalues cluster before a jump: k = 4.
+/// let band = [0.0, 1.0, 1.1, 1.2, 5.0, 5.5, 6.0, 6.4, 7.0];
+/// let best = rank_gaps(&band, GapRule::default(), (2, 8)).unwrap();
+/// assert_eq!(best[0].k, 4);
+/// assert!((best[0].gap - 3.8).abs() < 1e-12);
+/// ```
+///
 /// # Errors
 /// [`SegmentError::Empty`] for an empty band, [`SegmentError::NonFinite`] for NaN/∞ entries,
 /// [`SegmentError::UnsortedBand`] if an eigenvalue is below its predecessor by more than

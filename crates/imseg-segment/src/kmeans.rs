@@ -71,6 +71,17 @@ pub struct Clustering {
 ///
 /// `points` is row-major `n × d` (point `i` is `points[i*d..(i+1)*d]`).
 ///
+/// # Example
+/// ```
+/// use imseg_segment::kmeans::{KMeansConfig, kmeans};
+/// // Two groups on a line (d = 1): {0, 1} and {10, 12}. The first seed is the point furthest
+/// // from the mean 5.75, i.e. 12, so that group becomes cluster 0.
+/// let c = kmeans(&[0.0, 1.0, 10.0, 12.0], 1, 2, &KMeansConfig::default()).unwrap();
+/// assert!(c.converged);
+/// assert_eq!(c.labels, vec![1, 1, 0, 0]);
+/// assert_eq!(c.centroids, vec![11.0, 0.5]);
+/// ```
+///
 /// # Errors
 /// As [`kmeans_weighted`].
 pub fn kmeans(

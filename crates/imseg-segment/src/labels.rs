@@ -399,6 +399,17 @@ pub struct IslandReport {
 ///
 /// Shapes: `triangles` #F, `face_labels` #F (modified in place). Cost O(F log F) per pass.
 ///
+/// # Example
+/// ```
+/// use imseg_segment::labels::{IslandConfig, merge_islands};
+/// // A fan of four triangles around vertex 0; face 3 repeats label 0 away from faces 0-1.
+/// let t = [[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5]];
+/// let mut labels = vec![0, 0, 1, 0];
+/// let r = merge_islands(&t, &mut labels, &IslandConfig::default()).unwrap();
+/// assert_eq!(labels, vec![0, 0, 1, 1]);
+/// assert_eq!((r.faces_moved, r.islands_merged), (1, 1));
+/// ```
+///
 /// # Errors
 /// [`SegmentError::LengthMismatch`] when `face_labels.len() != triangles.len()`.
 pub fn merge_islands(

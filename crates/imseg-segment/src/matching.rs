@@ -217,6 +217,14 @@ pub fn best_matching(
 /// after the optimal one-to-one matching of `a`'s labels to `b`'s, in [0, 1] (1 for two
 /// labelings that differ only by a permutation of label numbers).
 ///
+/// # Example
+/// ```
+/// use imseg_segment::matching::best_matching_agreement;
+/// // The same parts under other numbers agree fully; one moved element costs 1/4.
+/// assert_eq!(best_matching_agreement(&[0, 0, 1, 1], &[5, 5, 2, 2], None).unwrap(), 1.0);
+/// assert_eq!(best_matching_agreement(&[0, 0, 1, 1], &[5, 2, 2, 2], None).unwrap(), 0.75);
+/// ```
+///
 /// # Errors
 /// As [`best_matching`].
 pub fn best_matching_agreement(

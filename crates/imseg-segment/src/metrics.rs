@@ -223,6 +223,19 @@ fn check_labels(
 /// Shapes: `positions` #V, `triangles` #F, `pred` and `truth` #F labels (any u32 values; only
 /// equality matters).
 ///
+/// # Example
+/// ```
+/// use imseg_segment::metrics::evaluate;
+/// // Two triangles of a unit square, split along the diagonal in the truth.
+/// let p = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
+/// let t = [[0, 1, 2], [0, 2, 3]];
+/// let same = evaluate(&p, &t, &[7, 3], &[0, 1]).unwrap();
+/// assert_eq!((same.rand_index_error, same.cut_discrepancy), (0.0, Some(0.0)));
+/// let one = evaluate(&p, &t, &[0, 0], &[0, 1]).unwrap();
+/// assert_eq!(one.rand_index_error, 1.0); // the only pair disagrees
+/// assert_eq!(one.cut_discrepancy, None); // no predicted cut
+/// ```
+///
 /// # Errors
 /// See [`evaluate_with`].
 pub fn evaluate(
