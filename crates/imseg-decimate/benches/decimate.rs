@@ -1,7 +1,7 @@
 //! Ours (QEM) against `meshopt::simplify`, decimating to 2000 vertices.
 //!
 //! Run: `cargo bench -p imseg-decimate --bench decimate` (release). Environment:
-//! `IMSEG_BENCH_MAX_VERTICES` (default 1,100,000) skips larger meshes, `IMSEG_BENCH_RUNS`
+//! `IMSEG_BENCH_MAX_VERTICES` (default 2,000,000) skips larger meshes, `IMSEG_BENCH_RUNS`
 //! (default 3) sets the repetitions per timing (the median is printed).
 //!
 //! Columns: `ours` = `decimate` with the QEM backend minus the time of `prolongation` on its
@@ -139,7 +139,7 @@ fn main() {
     let max_vertices: usize = std::env::var("IMSEG_BENCH_MAX_VERTICES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(1_100_000);
+        .unwrap_or(2_000_000);
     let runs: usize = std::env::var("IMSEG_BENCH_RUNS")
         .ok()
         .and_then(|s| s.parse().ok())

@@ -140,9 +140,15 @@ fn sphere_prolongation_lands_near_the_fine_surface() {
     let reported = d.report.max_projection_distance_relative * diag;
     assert!(max_d <= reported + 1e-12, "{max_d} > reported {reported}");
     assert!(reported < 0.01, "projection distance {reported}");
-    // The quadric error is of the same order as the true distance (both a few 1e-3).
+    // The quadric error measures the new vertices against the original planes; the surface
+    // between the vertices sags further (chords), by about 2x on a sphere. Both are bounded by
+    // the same decimation scale.
     let err = d.report.max_error_relative * diag;
     assert!(err > 0.0 && err < 0.02, "quadric error {err}");
+    assert!(
+        reported <= 3.0 * err,
+        "projection {reported} vs quadric error {err}"
+    );
     // Coarse vertices stay near the sphere.
     for p in &d.positions {
         let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
