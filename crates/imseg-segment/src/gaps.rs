@@ -21,6 +21,11 @@
 //! gap at k = c (from 0 to λ_c) is an ordinary candidate. Eigenvalues within the zero tolerance
 //! are treated as exactly 0 in every score.
 //!
+//! For c ≥ 2 that candidate (one segment per component) has relative gap exactly 1, so under
+//! [`GapRule::Relative`] and [`GapRule::Weyl`] it scores 1 and c^exponent, which usually ranks
+//! it first; a caller that wants structure finer than the components passes
+//! `k_range = (c + 1, _)`.
+//!
 //! # Adding a rule
 //!
 //! Add a variant to [`GapRule`] and one arm in `score`; the rules only see the band (with the
