@@ -46,6 +46,13 @@ pub(crate) struct Snapshot {
     pub(crate) counters: Counters,
 }
 
+/// Geometry of one vertex of the mutable mesh.
+#[derive(Debug, Clone, Copy)]
+struct Vert {
+    pos: [f64; 3],
+    quadric: Quadric,
+}
+
 /// Why an edge cannot be collapsed now.
 enum Reject {
     Link,
@@ -57,8 +64,9 @@ enum Reject {
 /// The mutable mesh and the collapse queue.
 pub(crate) struct Collapser<'c> {
     config: &'c DecimateConfig,
-    pos: Vec<[f64; 3]>,
-    quadric: Vec<Quadric>,
+    /// Position and quadric of each vertex, side by side: an edge evaluation reads both, and
+    /// keeping them in one record halves its cache misses.
+    verts: Vec<Vert>,
     faces: Vec<[u32; 3]>,
     face_alive: Vec<bool>,
     vertex_faces: Vec<Vec<u32>>,
@@ -137,8 +145,11 @@ impl<'c> Collapser<'c> {
             .collect();
         let mut c = Self {
             config,
-            pos: positions.to_vec(),
-            quadric,
+            verts: positions
+                .iter()
+                .zip(quadric)
+                .map(|(&pos, quadric)| Vert { pos, quadric })
+                .collect(),
             faces: triangles.to_vec(),
             face_alive: vec![true; triangles.len()],
             vertex_faces,
@@ -171,13 +182,9 @@ impl<'c> Collapser<'c> {
 
     /// `Q/W` at the best placement for edge `(a, b)`, and that placement.
     fn evaluate(&self, a: u32, b: u32) -> (f64, Placement) {
-        let q = self.quadric[a as usize].sum(&self.quadric[b as usize]);
-        let p = place(
-            &q,
-            self.pos[a as usize],
-            self.pos[b as usize],
-            self.config.optimal_placement,
-        );
+        let (va, vb) = (&self.verts[a as usize], &self.verts[b as usize]);
+        let q = va.quadric.sum(&vb.quadric);
+        let p = place(&q, va.pos, vb.pos, self.config.optimal_placement);
         let cost = if q.w > 0.0 { p.cost / q.w } else { p.cost };
         (cost.max(0.0), p)
     }
@@ -197,7 +204,7 @@ impl<'c> Collapser<'c> {
     /// Pushes every edge of the current mesh once (interior edges from their smaller endpoint,
     /// boundary edges from their origin), replacing the heap.
     fn push_all_edges(&mut self) {
-        let edges: Vec<(u32, u32)> = (0..self.pos.len())
+        let edges: Vec<(u32, u32)> = (0..self.verts.len())
             .into_par_iter()
             .flat_map_iter(|v| {
                 let v = v as u32;
@@ -324,8 +331,14 @@ impl<'c> Collapser<'c> {
                 if t.contains(&other) {
                     continue;
                 }
-                let old = t.map(|v| self.pos[v as usize]);
-                let new = t.map(|v| if v == moving { p } else { self.pos[v as usize] });
+                let old = t.map(|v| self.verts[v as usize].pos);
+                let new = t.map(|v| {
+                    if v == moving {
+                        p
+                    } else {
+                        self.verts[v as usize].pos
+                    }
+                });
                 let n0 = area_normal(old[0], old[1], old[2]);
                 let n1 = area_normal(new[0], new[1], new[2]);
                 let l0 = norm2(n0).sqrt();
@@ -375,9 +388,9 @@ impl<'c> Collapser<'c> {
             }
         }
         let (k, r) = (keep as usize, remove as usize);
-        self.pos[k] = p;
-        let qr = self.quadric[r];
-        self.quadric[k].add_assign(&qr);
+        let qr = self.verts[r].quadric;
+        self.verts[k].pos = p;
+        self.verts[k].quadric.add_assign(&qr);
         self.boundary[k] |= self.boundary[r];
         self.clock += 1;
         self.modified[k] = self.clock;
@@ -465,13 +478,13 @@ impl<'c> Collapser<'c> {
     /// The current mesh, compacted: alive vertices in increasing input order, alive faces in
     /// increasing input order.
     pub(crate) fn snapshot(&self) -> Snapshot {
-        let n = self.pos.len();
+        let n = self.verts.len();
         let mut new_index = vec![u32::MAX; n];
         let mut positions = Vec::with_capacity(self.n_alive);
         for v in 0..n {
             if self.vertex_alive[v] {
                 new_index[v] = positions.len() as u32;
-                positions.push(self.pos[v]);
+                positions.push(self.verts[v].pos);
             }
         }
         let triangles: Vec<[u32; 3]> = self
