@@ -25,7 +25,7 @@ use crate::factor::{Factorization, Symbolic, shifted};
 use crate::linalg::{
     col_m_norms, mass_mul, nn, orth_against, orthonormalize_block, random_vec, sym_eig,
 };
-use crate::residual::finalize;
+use crate::residual::{count_accepted, finalize, rounding_floor};
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{EigenError, Eigenpairs, SolveStats};
 use faer::{Mat, MatRef};
@@ -109,11 +109,13 @@ pub fn lanczos(
     let sizes = Sizes::new(n, nev, config);
     if sizes.is_none() {
         let mut pairs = crate::dense::dense_pairs(&lc, &m, nev)?;
-        pairs.n_converged = pairs
-            .residuals
-            .iter()
-            .take_while(|&&r| r <= config.tol)
-            .count();
+        pairs.stats.residual_floor = rounding_floor(&lc, &m);
+        pairs.n_converged = count_accepted(
+            &pairs.residuals,
+            &pairs.eigenvalues,
+            config.tol,
+            pairs.stats.residual_floor,
+        );
         return Ok(pairs);
     }
     let (fact, sigma) = match config.shift {
@@ -172,11 +174,13 @@ pub fn lanczos_with_factorization(
     let m = MassOp::new(mass, n)?;
     if Sizes::new(n, nev, config).is_none() {
         let mut pairs = crate::dense::dense_pairs(&lc, &m, nev)?;
-        pairs.n_converged = pairs
-            .residuals
-            .iter()
-            .take_while(|&&r| r <= config.tol)
-            .count();
+        pairs.stats.residual_floor = rounding_floor(&lc, &m);
+        pairs.n_converged = count_accepted(
+            &pairs.residuals,
+            &pairs.eigenvalues,
+            config.tol,
+            pairs.stats.residual_floor,
+        );
         return Ok(pairs);
     }
     run(&lc, &m, factorization, nev, config)
@@ -238,6 +242,11 @@ fn run(
     let mut nb = 0usize; // columns of v in use
     let mut p = random_block(&mut rng, m, v.as_ref().subcols(0, 0), n, b);
     let mut tol_int = config.tol;
+    stats.residual_floor = rounding_floor(l, m);
+    let floor = stats.residual_floor;
+    // Explicit checks that failed without halving the worst excess over the tolerance.
+    let mut stagnant_checks = 0usize;
+    let mut best_excess = f64::INFINITY;
     let mut deflation: Option<Deflation> = None;
 
     loop {
@@ -314,7 +323,22 @@ fn run(
         }
         let x = nn(v.as_ref().subcols(0, nb), sk.as_ref());
         let (vals, block, res) = finalize(l, m, x.as_ref());
-        if res.iter().any(|&r| r > config.tol) {
+        let excess = res
+            .iter()
+            .zip(&vals)
+            .map(|(&r, &lam)| r / config.tol.max(floor / (lam.abs() + 1.0)))
+            .fold(0.0f64, f64::max);
+        if excess > 1.0 {
+            if excess < 0.5 * best_excess {
+                best_excess = excess;
+                stagnant_checks = 0;
+            } else {
+                stagnant_checks += 1;
+                if stagnant_checks >= 4 {
+                    // The residuals stopped improving: report instead of spinning to the cap.
+                    return not_converged(l, m, &v, &h, nb, nev, config, stats);
+                }
+            }
             // The estimate is optimistic (it measures T's residual, not L's): tighten it.
             tol_int = (tol_int * 0.1).max(1e-15);
             continue;
@@ -418,7 +442,7 @@ fn not_converged(
     let sk = top_columns(&s, k);
     let x = nn(v.as_ref().subcols(0, nb), sk.as_ref());
     let (vals, block, res) = finalize(l, m, x.as_ref());
-    let n_converged = res.iter().take_while(|&&r| r <= config.tol).count();
+    let n_converged = count_accepted(&res, &vals, config.tol, stats.residual_floor);
     let max_residual = res.iter().fold(0.0f64, |a, &r| a.max(r));
     Err(EigenError::NotConverged {
         nev,

@@ -71,6 +71,11 @@ pub struct SolveStats {
     pub deflation_checks: usize,
     /// The shift σ of the factorization, when this solve chose or was told it.
     pub sigma: Option<f64>,
+    /// Absolute rounding floor of the residual numerator, `16 ε · max_i Σ_j |L_ij| /
+    /// sqrt(M_ii M_jj)`: a pair counts as converged when its residual is at most
+    /// `max(tol, residual_floor / (|λ| + 1))`, because forming `Lx − λMx` in floating point errs
+    /// by about this much (it grows like #V on meshes: about 5e-9 at 100k vertices).
+    pub residual_floor: f64,
     /// Subspace iteration: the largest residual among the wanted pairs after each iteration
     /// (entry 0 is the Rayleigh–Ritz of the start block). Lanczos: the largest estimated
     /// residual among the wanted pairs after each expansion.
@@ -87,7 +92,8 @@ pub struct Eigenpairs {
     pub eigenvectors: Block,
     /// Per-pair residual `‖Lx − λMx‖_{M⁻¹} / ((|λ| + 1) ‖x‖_M)`.
     pub residuals: Vec<f64>,
-    /// Number of pairs whose residual is at or below the requested tolerance.
+    /// Number of leading pairs whose residual is at or below the requested tolerance (or at the
+    /// rounding floor, see [`SolveStats::residual_floor`]).
     pub n_converged: usize,
     /// Counters of the solve.
     pub stats: SolveStats,

@@ -96,13 +96,26 @@ pub(crate) fn orthonormalize_block(
         let norm0 = norms0[j];
         let mut accepted = false;
         if norm0 > 0.0 && norm0.is_finite() {
+            let before = m_norm(mass, w.as_ref().subcols(j, 1));
             for _ in 0..2 {
                 let (_, cq) = orth_col(mass, empty.as_ref(), w, j);
                 for i in 0..j {
                     r[(i, j)] += cq[(i, 0)];
                 }
             }
-            let nrm = m_norm(mass, w.as_ref().subcols(j, 1));
+            let mut nrm = m_norm(mass, w.as_ref().subcols(j, 1));
+            if nrm < 0.5 * before {
+                // Cancellation inside the block magnified the rounding-level components along
+                // `v` relative to what is left: orthogonalize against `v` (and the block) again.
+                // The coefficients along `v` are rounding noise and stay out of the relation.
+                for _ in 0..2 {
+                    let (_, cq) = orth_col(mass, v, w, j);
+                    for i in 0..j {
+                        r[(i, j)] += cq[(i, 0)];
+                    }
+                }
+                nrm = m_norm(mass, w.as_ref().subcols(j, 1));
+            }
             if nrm > 1e-10 * norm0 {
                 r[(j, j)] = nrm;
                 scale_col(w, j, 1.0 / nrm);

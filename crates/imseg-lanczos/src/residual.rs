@@ -138,3 +138,43 @@ pub(crate) fn finalize(
     let res = residuals_mat(l, m, &vals, block.mat());
     (vals, block, res)
 }
+
+/// The rounding floor of the residual: `16 ε · g` with `g = max_i Σ_j |L_ij| / sqrt(M_ii M_jj)`,
+/// a Gershgorin bound on `‖M^{-1/2} |L| M^{-1/2}‖` (with the diagonal of a sparse M). Forming
+/// `Lx − λMx` in floating point already errs by about `ε · g · ‖x‖_M`, so no solver can certify a
+/// smaller absolute residual; `g` grows like #V for mesh Laplacians (`M_ii ~ h²`).
+pub(crate) fn rounding_floor(l: &Csr<'_>, m: &MassOp<'_>) -> f64 {
+    let diag = |i: usize| -> f64 {
+        match m {
+            MassOp::Identity(_) => 1.0,
+            MassOp::Diagonal(d) => d[i],
+            MassOp::Sparse(c, _) => c.diag(i),
+        }
+    };
+    let mut g = 0.0f64;
+    for r in 0..l.n {
+        let (cols, vals) = l.row(r);
+        let mr = diag(r);
+        let s: f64 = cols
+            .iter()
+            .zip(vals)
+            .map(|(&c, v)| v.abs() / (mr * diag(c)).abs().sqrt())
+            .sum();
+        g = g.max(s);
+    }
+    16.0 * f64::EPSILON * g
+}
+
+/// Whether a pair with eigenvalue `lam` and residual `res` meets `tol`, or lies at the rounding
+/// floor `floor` (absolute, see [`rounding_floor`]).
+pub(crate) fn accepted(res: f64, lam: f64, tol: f64, floor: f64) -> bool {
+    res <= tol.max(floor / (lam.abs() + 1.0))
+}
+
+/// Leading pairs (in order) that are accepted.
+pub(crate) fn count_accepted(res: &[f64], vals: &[f64], tol: f64, floor: f64) -> usize {
+    res.iter()
+        .zip(vals)
+        .take_while(|(r, l)| accepted(**r, **l, tol, floor))
+        .count()
+}

@@ -17,7 +17,7 @@
 
 use crate::factor::Factorization;
 use crate::linalg::{col_m_norms, mass_mul, orth_against, orthonormalize_block};
-use crate::residual::{check_block, finalize};
+use crate::residual::{check_block, count_accepted, finalize, rounding_floor};
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{Block, EigenError, Eigenpairs, SolveStats};
 use faer::Mat;
@@ -38,7 +38,8 @@ pub struct SubspaceConfig {
     pub seed: u64,
     /// Rayleigh–Ritz over `[X, (L − σM)⁻¹ M X, X_previous]` (3p vectors, the LOBPCG search space
     /// with the shift-invert operator as preconditioner) instead of the new block alone. Same
-    /// number of solves per step, fewer steps; default `true`.
+    /// number of solves per step, fewer steps; after the first step that fails to halve the
+    /// residual the iteration continues with plain steps. Default `true`.
     pub accelerate: bool,
 }
 
@@ -96,7 +97,11 @@ pub fn subspace_iteration(
         ));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let mut stats = SolveStats::default();
+    let mut stats = SolveStats {
+        residual_floor: rounding_floor(&l, &m),
+        ..SolveStats::default()
+    };
+    let floor = stats.residual_floor;
 
     // M-orthonormalize the start block and take its Ritz pairs.
     let mut q = Mat::<f64>::zeros(n, p);
@@ -108,9 +113,13 @@ pub fn subspace_iteration(
     stats.residual_history.push(max_wanted(&res, nev));
     let mut prev: Option<Mat<f64>> = None;
     let mut prev_locked = 0;
+    // The enlarged search space holds nearly parallel directions; once the residual is down to
+    // the accuracy of the solves (about ε·κ(L − σM)), it stops helping and its rounding can
+    // stall the residual, so a step that fails to halve the residual switches to plain steps.
+    let mut stalled = false;
 
     loop {
-        let locked = res.iter().take_while(|&&r| r <= config.tol).count();
+        let locked = count_accepted(&res, &vals, config.tol, floor);
         if locked >= nev {
             break;
         }
@@ -137,7 +146,8 @@ pub fn subspace_iteration(
         stats.block_solves += 1;
         stats.operator_applications += p - locked;
         let active = p - locked;
-        let mut search = if config.accelerate {
+        let accelerate = config.accelerate && !stalled;
+        let mut search = if accelerate {
             // [X_active, Y, X_previous]: the Ritz vectors over this space are at least as good
             // as over Y alone, and the previous iterate adds CG-like momentum (Knyazev 2001).
             let extra = prev.as_ref().map_or(0, |b| b.ncols());
@@ -159,7 +169,7 @@ pub fn subspace_iteration(
         orth_against(&m, locked_part, search.as_mut());
         orthonormalize_block(&m, locked_part, &mut search, &norms0, &mut rng);
         let (mut av, mut ax, mut ar) = finalize(&l, &m, search.as_ref());
-        if config.accelerate {
+        if accelerate {
             prev = Some(xl.subcols(locked, active).to_owned());
             av.truncate(active);
             ar.truncate(active);
@@ -179,7 +189,16 @@ pub fn subspace_iteration(
         res = all.iter().map(|t| t.1).collect();
         let cols: Vec<Vec<f64>> = all.into_iter().map(|t| t.2).collect();
         x = Block::from_columns(n, &cols).expect("columns of length n");
-        stats.residual_history.push(max_wanted(&res, nev));
+        let now = max_wanted(&res, nev);
+        let before = stats
+            .residual_history
+            .last()
+            .copied()
+            .unwrap_or(f64::INFINITY);
+        if accelerate && now > 0.5 * before {
+            stalled = true;
+        }
+        stats.residual_history.push(now);
     }
     Ok(pack(&vals, &x, &res, nev, config.tol, stats))
 }
@@ -200,7 +219,7 @@ fn pack(
         eigenvalues: vals[..nev].to_vec(),
         eigenvectors: x.columns(0, nev),
         residuals: res[..nev].to_vec(),
-        n_converged: res[..nev].iter().take_while(|&&r| r <= tol).count(),
+        n_converged: count_accepted(&res[..nev], &vals[..nev], tol, stats.residual_floor),
         stats,
     }
 }
