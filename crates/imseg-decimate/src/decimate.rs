@@ -35,7 +35,9 @@ pub struct DecimateReport {
     /// coarse surface, as `P` found it), relative to the bounding-box diagonal: a one-sided
     /// Hausdorff distance sampled at the fine vertices.
     pub max_projection_distance_relative: f64,
-    /// Fine vertices whose prolongation row needed the global spatial search.
+    /// Fine vertices whose prolongation row came from the global spatial search (for
+    /// [`Decimator::Meshopt`]: every vertex that was removed, see
+    /// [`Decimation::prolongation`]).
     pub n_projection_fallbacks: usize,
     /// Edge collapses performed (for meshopt: vertices removed).
     pub collapses: usize,
@@ -68,6 +70,8 @@ pub struct Decimation {
     pub representative: Vec<u32>,
     /// The prolongation `P`, #V_fine by #V_coarse, CSR: rows are barycentric coordinates of
     /// each fine vertex's closest point on the coarse surface (see [`crate::prolongation`]).
+    /// For [`Decimator::Meshopt`] the closest point is always the global one, because the
+    /// nearest survivor's neighbourhood of meshopt's sliver triangles is an unreliable seed.
     /// A coarse function `f_c` becomes the fine function `P f_c`.
     pub prolongation: CsMat<f64>,
 }
@@ -238,11 +242,17 @@ fn finish(
     diag: f64,
     decimator: Decimator,
 ) -> Decimation {
+    // meshopt keeps input vertices and makes long sliver triangles, so the neighbourhood of
+    // the nearest survivor is an unreliable seed: measured on 17 meshes, the local search
+    // left vertices 3-5x farther from the coarse surface than the global closest point. Its
+    // rows therefore take the global closest point.
+    let local_first = decimator == Decimator::Qem;
     let (p, stats) = prolongation_with_stats(
         fine_positions,
         &s.positions,
         &s.triangles,
         &s.representative,
+        local_first,
     );
     let Counters {
         collapses,
@@ -291,6 +301,11 @@ fn run_meshopt(
             positions.len(),
             triangles.len()
         )));
+    }
+    if let Err(e) = validate(&r.triangles, &r.positions) {
+        return Err(DecimateError::NonManifoldOutput {
+            detail: e.to_string(),
+        });
     }
     let reached = target_vertices == 0 || r.positions.len() <= target_vertices;
     let snapshot = Snapshot {

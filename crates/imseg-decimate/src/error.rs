@@ -62,6 +62,14 @@ pub enum DecimateError {
         /// The offending vertex.
         vertex: VertexId,
     },
+    /// The meshopt backend returned a coarse mesh that is not an oriented manifold, even after
+    /// dropping back-to-back duplicate triangles (meshoptimizer does not guarantee manifold
+    /// output). The QEM backend never fails this way.
+    #[error("meshopt output is not an oriented manifold: {detail}")]
+    NonManifoldOutput {
+        /// The validation error of the coarse mesh, in coarse numbering.
+        detail: String,
+    },
     /// Any other inconsistent argument (lengths, parameter ranges, target order).
     #[error("invalid input: {0}")]
     InvalidInput(String),

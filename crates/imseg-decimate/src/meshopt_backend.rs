@@ -41,22 +41,36 @@ pub(crate) fn simplify(
     if !topo.boundary_edges.is_empty() {
         options |= meshopt::SimplifyOptions::LockBorder;
     }
-    let (target_index_count, target_error) = if target_vertices > 0 {
+    let (mut target_index_count, target_error) = if target_vertices > 0 {
         let ratio = triangles.len() as f64 / n as f64;
         let faces = (target_vertices as f64 * ratio).round() as usize;
         (faces * 3, f32::MAX)
     } else {
         (0, max_error as f32)
     };
+    // meshopt's target is an index count, so the vertex count lands a few vertices off the
+    // vertex target; when above it, retry with the index target lowered by the excess.
     let mut result_error = 0.0f32;
-    let out = meshopt::simplify(
-        &indices,
-        &adapter,
-        target_index_count,
-        target_error,
-        options,
-        Some(&mut result_error),
-    );
+    let mut out;
+    let mut attempts = 0;
+    loop {
+        out = meshopt::simplify(
+            &indices,
+            &adapter,
+            target_index_count,
+            target_error,
+            options,
+            Some(&mut result_error),
+        );
+        out = drop_back_to_back(out);
+        attempts += 1;
+        let n_used = count_used(&out, n);
+        if target_vertices == 0 || n_used <= target_vertices || attempts == 3 || out.is_empty() {
+            break;
+        }
+        let excess = n_used - target_vertices;
+        target_index_count = target_index_count.saturating_sub(6 * excess + 6);
+    }
     let mut new_index = vec![u32::MAX; n];
     for &v in &out {
         new_index[v as usize] = 0;
@@ -79,6 +93,50 @@ pub(crate) fn simplify(
         representative,
         error: f64::from(result_error),
     }
+}
+
+/// Number of distinct vertices referenced by `indices` (all `< n`).
+fn count_used(indices: &[u32], n: usize) -> usize {
+    let mut used = vec![false; n];
+    let mut count = 0;
+    for &v in indices {
+        if !used[v as usize] {
+            used[v as usize] = true;
+            count += 1;
+        }
+    }
+    count
+}
+
+/// Removes pairs of triangles on the same three vertices ("fins": meshoptimizer can fold a
+/// thin region into two back-to-back copies of one triangle, which makes their edges
+/// non-manifold). Every copy of a repeated vertex set is dropped; the rest keep their order.
+fn drop_back_to_back(indices: Vec<u32>) -> Vec<u32> {
+    let n_tri = indices.len() / 3;
+    let mut keyed: Vec<([u32; 3], usize)> = (0..n_tri)
+        .map(|f| {
+            let mut k = [indices[3 * f], indices[3 * f + 1], indices[3 * f + 2]];
+            k.sort_unstable();
+            (k, f)
+        })
+        .collect();
+    keyed.sort_unstable();
+    let mut drop = vec![false; n_tri];
+    for w in keyed.windows(2) {
+        if w[0].0 == w[1].0 {
+            drop[w[0].1] = true;
+            drop[w[1].1] = true;
+        }
+    }
+    if !drop.contains(&true) {
+        return indices;
+    }
+    indices
+        .chunks_exact(3)
+        .zip(&drop)
+        .filter(|&(_, &d)| !d)
+        .flat_map(|(t, _)| t.iter().copied())
+        .collect()
 }
 
 /// Multi-source Dijkstra over the fine mesh edges (Euclidean edge lengths) from every
@@ -124,4 +182,16 @@ fn nearest_survivor(
         .into_iter()
         .map(|o| if o == u32::MAX { 0 } else { o })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn back_to_back_pairs_are_dropped_and_the_rest_keeps_its_order() {
+        let indices = vec![0, 1, 2, 3, 4, 5, 2, 1, 0, 6, 7, 8];
+        assert_eq!(drop_back_to_back(indices), vec![3, 4, 5, 6, 7, 8]);
+        assert_eq!(count_used(&[0, 1, 2, 2, 1, 3], 5), 4);
+    }
 }

@@ -9,8 +9,9 @@
 //! The search is local first: the coarse triangles around the vertex's collapse
 //! representative (one ring, then two rings). A local minimum is accepted when it lies in the
 //! interior of the searched patch, i.e. not on an edge or corner that borders unsearched
-//! coarse triangles; only then is it a genuine closest point of the neighbourhood. Otherwise a
-//! uniform-grid search over all coarse triangles finds the global closest point. Staying local
+//! coarse triangles (only then is it a genuine closest point of the neighbourhood), and when
+//! it is near: within half a mean coarse edge length of the ring. Otherwise a uniform-grid
+//! search over all coarse triangles finds the global closest point. Staying local
 //! matters on thin parts, where the globally closest triangle can lie on the opposite sheet.
 
 use rayon::prelude::*;
@@ -66,6 +67,7 @@ pub fn prolongation(
         coarse_positions,
         coarse_triangles,
         representative,
+        true,
     )
     .0
 }
@@ -91,12 +93,14 @@ pub fn representative_prolongation(representative: &[u32], n_coarse: usize) -> C
     )
 }
 
-/// [`prolongation`] plus its diagnostics.
+/// [`prolongation`] plus its diagnostics. With `local_first = false` every row takes the
+/// global closest point (survivors that kept their position still map exactly).
 pub(crate) fn prolongation_with_stats(
     fine_positions: &[[f64; 3]],
     coarse_positions: &[[f64; 3]],
     coarse_triangles: &[[u32; 3]],
     representative: &[u32],
+    local_first: bool,
 ) -> (CsMat<f64>, ProjectionStats) {
     assert_eq!(
         representative.len(),
@@ -122,7 +126,13 @@ pub(crate) fn prolongation_with_stats(
     let local: Vec<Option<Hit>> = fine_positions
         .par_iter()
         .zip(representative.par_iter())
-        .map(|(&p, &r)| local_hit(p, r, coarse_positions, coarse_triangles, &adjacency))
+        .map(|(&p, &r)| {
+            if local_first {
+                local_hit(p, r, coarse_positions, coarse_triangles, &adjacency)
+            } else {
+                exact_hit(p, r, coarse_positions, coarse_triangles, &adjacency)
+            }
+        })
         .collect();
     let missing: Vec<usize> = (0..local.len()).filter(|&i| local[i].is_none()).collect();
     let mut hits: Vec<Hit> = Vec::with_capacity(local.len());
@@ -219,6 +229,29 @@ fn inside_patch(hit: &Hit, faces: &[u32], tris: &[[u32; 3]], adj: &VertexFaces) 
     }
 }
 
+/// The row of a fine vertex sitting exactly on its representative, if it does.
+fn exact_hit(
+    p: [f64; 3],
+    r: u32,
+    pos: &[[f64; 3]],
+    tris: &[[u32; 3]],
+    adj: &VertexFaces,
+) -> Option<Hit> {
+    let ring1 = adj.of(r as usize);
+    if pos[r as usize] != p || ring1.is_empty() {
+        return None;
+    }
+    let f = ring1[0];
+    let k = tris[f as usize].iter().position(|&v| v == r).unwrap_or(0);
+    let mut weights = [0.0; 3];
+    weights[k] = 1.0;
+    Some(Hit {
+        face: f,
+        weights,
+        dist2: 0.0,
+    })
+}
+
 /// The local search around representative `r`; `None` when its minimum sits on the border
 /// of the two-ring patch.
 fn local_hit(
@@ -228,22 +261,25 @@ fn local_hit(
     tris: &[[u32; 3]],
     adj: &VertexFaces,
 ) -> Option<Hit> {
-    let ring1 = adj.of(r as usize);
-    if pos[r as usize] == p && !ring1.is_empty() {
+    if let Some(h) = exact_hit(p, r, pos, tris, adj) {
         // A survivor that kept its position: an exact injection.
-        let f = ring1[0];
-        let k = tris[f as usize].iter().position(|&v| v == r).unwrap_or(0);
-        let mut weights = [0.0; 3];
-        weights[k] = 1.0;
-        return Some(Hit {
-            face: f,
-            weights,
-            dist2: 0.0,
-        });
+        return Some(h);
     }
+    let ring1 = adj.of(r as usize);
+    // "Far" is measured against the local coarse edge length: a fine vertex of the region a
+    // coarse vertex stands for lies within a fraction of an edge of the coarse surface (the
+    // sag of a chord is much smaller than the chord), so a local minimum farther than
+    // FAR_EDGES edges is a spurious one, e.g. behind a long sliver triangle.
+    let mut edge_sum = 0.0;
+    for &f in ring1 {
+        let [a, b, c] = tris[f as usize].map(|v| pos[v as usize]);
+        edge_sum += dist2(a, b).sqrt() + dist2(b, c).sqrt() + dist2(c, a).sqrt();
+    }
+    let far = FAR_EDGES * edge_sum / (3.0 * ring1.len().max(1) as f64);
+    let near = |h: &Hit| h.dist2 <= far * far;
     // Vertex-face lists are in increasing face order, so ring1 is sorted.
     if let Some(h) = best_of(p, ring1.iter().copied(), pos, tris) {
-        if inside_patch(&h, ring1, tris, adj) {
+        if near(&h) && inside_patch(&h, ring1, tris, adj) {
             return Some(h);
         }
     }
@@ -255,8 +291,12 @@ fn local_hit(
     ring2.sort_unstable();
     ring2.dedup();
     let h = best_of(p, ring2.iter().copied(), pos, tris)?;
-    inside_patch(&h, &ring2, tris, adj).then_some(h)
+    (near(&h) && inside_patch(&h, &ring2, tris, adj)).then_some(h)
 }
+
+/// A local closest point farther than this many mean coarse edge lengths (of the
+/// representative's one-ring) triggers the global search.
+const FAR_EDGES: f64 = 0.5;
 
 /// A uniform grid over the coarse triangles' bounding boxes, for exact closest-point queries.
 pub(crate) struct TriangleGrid {
