@@ -5,6 +5,8 @@
 //! Run: `cargo run --release -p imseg-segment --example gap_study [PSB_DIR]`
 //! (default `../shared/data/psb_dev`).
 
+#![allow(clippy::print_stdout)]
+
 use std::path::{Path, PathBuf};
 
 use imseg_halfedge::{CleanConfig, clean, io};

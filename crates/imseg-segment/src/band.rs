@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use imseg_decimate::{DecimateConfig, Decimation, Decimator, Target, decimate_triangles};
-use imseg_lanczos::{Eigenpairs, LanczosConfig, Mass, lanczos};
+use imseg_lanczos::{EigenError, Eigenpairs, LanczosConfig, Mass, lanczos};
 use imseg_laplacian::{
     MassKind, combinatorial_laplacian, cotan_laplacian, mass_matrix, paper_operator,
 };
@@ -49,6 +49,9 @@ pub struct BandConfig {
     pub decimator: Decimator,
     /// Eigen-solver options.
     pub lanczos: LanczosConfig,
+    /// When the solver stops at its restart cap short of `lanczos.tol`, its pairs are still
+    /// used if every residual is at most this (default `1e-6`); above it the band fails.
+    pub accept_residual: f64,
 }
 
 impl Default for BandConfig {
@@ -62,6 +65,7 @@ impl Default for BandConfig {
             force_full: false,
             decimator: Decimator::Qem,
             lanczos: LanczosConfig::default(),
+            accept_residual: 1e-6,
         }
     }
 }
@@ -167,12 +171,22 @@ fn solve_band(
             "the band must hold at least one eigenvalue".into(),
         ));
     }
-    let solve = |l: &sprs::CsMat<f64>, mass: Mass<'_>| {
-        lanczos(l.view(), &mass, nev, &config.lanczos).map_err(|source| PipelineError::Eigen {
-            mesh: which,
-            source,
-        })
-    };
+    let solve =
+        |l: &sprs::CsMat<f64>, mass: Mass<'_>| match lanczos(l.view(), &mass, nev, &config.lanczos)
+        {
+            // The band only ranks gaps and seeds the refinement: pairs that stopped a little short
+            // of the (strict) solver tolerance are still accurate to many digits, so they are
+            // accepted up to `accept_residual`; the shortfall shows in the residuals reported.
+            Err(EigenError::NotConverged {
+                partial,
+                max_residual,
+                ..
+            }) if max_residual <= config.accept_residual => Ok(*partial),
+            other => other.map_err(|source| PipelineError::Eigen {
+                mesh: which,
+                source,
+            }),
+        };
     let pairs = match config.operator {
         Operator::Generalized => {
             let l = cotan_laplacian(positions, triangles).map_err(lap)?;

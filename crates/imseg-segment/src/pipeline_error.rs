@@ -16,7 +16,7 @@ use crate::SegmentError;
 #[non_exhaustive]
 pub enum PipelineError {
     /// Building the Laplace–Beltrami operator of the named mesh failed.
-    #[error("Laplacian of the {mesh} mesh: {source}")]
+    #[error("Laplacian of the {mesh} mesh")]
     Laplacian {
         /// "proxy" or "full".
         mesh: &'static str,
@@ -24,10 +24,10 @@ pub enum PipelineError {
         source: LaplacianError,
     },
     /// Decimating to the proxy failed.
-    #[error("decimation to the proxy: {0}")]
+    #[error("decimation to the proxy")]
     Decimate(#[from] DecimateError),
     /// An eigen-solve failed (factorization, or no convergence even after the fallback).
-    #[error("eigen-solve on the {mesh} mesh: {source}")]
+    #[error("eigen-solve on the {mesh} mesh")]
     Eigen {
         /// "proxy" or "full".
         mesh: &'static str,

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use imseg_halfedge::{CleanConfig, CleanReport, HalfedgeMesh, NonManifoldPolicy, TriangleSoup};
 
 use crate::cli::CleanArgs;
-use crate::failure::{Classify, CmdResult};
+use crate::failure::{Classify, CmdResult, Failure, input};
 
 /// A mesh ready for the pipeline: the clean soup, its halfedge connectivity and what cleaning
 /// did (including the maps back to the file's numbering).
@@ -42,7 +42,11 @@ pub fn clean_config(args: &CleanArgs) -> CleanConfig {
 /// Reads `path`, cleans and builds it. Every failure is an input error naming the file.
 pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
     let shown = path.display();
-    let soup = imseg_halfedge::io::read_path(path).input_err(format!("cannot read {shown}"))?;
+    // Reader errors already start with the path.
+    let soup = imseg_halfedge::io::read_path(path).map_err(|e| Failure::Input(e.into()))?;
+    if soup.n_faces() == 0 {
+        return Err(input(format!("{shown}: the file holds no faces")));
+    }
     let (input_vertices, input_faces) = (soup.n_vertices(), soup.n_faces());
     let cleaned = imseg_halfedge::clean(&soup, &clean_config(args))
         .input_err(format!("{shown}: cannot make a valid mesh"))?;

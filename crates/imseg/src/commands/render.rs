@@ -5,7 +5,7 @@ use std::path::Path;
 use imseg_halfedge::TriangleSoup;
 
 use crate::cli::{PictureArgs, RenderArgs, UpArg};
-use crate::failure::{Classify, CmdResult, input};
+use crate::failure::{CmdResult, Failure, input};
 use crate::load::load;
 use crate::output::Guard;
 use crate::progress;
@@ -23,8 +23,8 @@ pub fn run(args: &RenderArgs) -> CmdResult {
     let loaded = load(&args.mesh, &Default::default())?;
     let labels = match &args.seg {
         Some(path) => {
-            let labels = imseg_halfedge::io::read_seg_path(path)
-                .input_err(format!("cannot read {}", path.display()))?;
+            let labels =
+                imseg_halfedge::io::read_seg_path(path).map_err(|e| Failure::Input(e.into()))?;
             if labels.len() != loaded.input.n_faces() {
                 return Err(input(format!(
                     "{} has {} labels but {} has {} faces",
