@@ -47,6 +47,27 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// Process CPU seconds (user + system) from /proc/self/stat: robust to other tenants' load,
+/// since everything here runs on one thread.
+fn cpu_s() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = s.rsplit(')').next().unwrap_or("");
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let tick = |i: usize| {
+        f.get(i)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (tick(11) + tick(12)) / 100.0
+}
+
+/// Wall and CPU seconds of `f`.
+fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
+    let (t, c) = (Instant::now(), cpu_s());
+    let out = f();
+    (out, t.elapsed().as_secs_f64(), cpu_s() - c)
+}
+
 fn peak_mib() -> f64 {
     let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     s.lines()
@@ -133,22 +154,24 @@ fn main() {
             l.nnz()
         );
 
-        let (mut t_sym, mut t_num) = (Vec::new(), Vec::new());
+        let (mut t_sym, mut t_num, mut c_fac) = (Vec::new(), Vec::new(), Vec::new());
         let mut fact = None;
         for _ in 0..reps {
-            let t0 = Instant::now();
+            let (t0, c0) = (Instant::now(), cpu_s());
             let sym = Symbolic::analyze(a.view()).unwrap();
             t_sym.push(t0.elapsed().as_secs_f64());
             let t1 = Instant::now();
             let f = Factorization::new(&sym, a.view()).unwrap();
             t_num.push(t1.elapsed().as_secs_f64());
+            c_fac.push(cpu_s() - c0);
             fact = Some((sym, f));
         }
         let (sym, fact) = fact.unwrap();
         println!(
-            "factorization: symbolic {:.4} s, numeric {:.4} s, factor values {} (supernodal: {})",
+            "factorization: symbolic {:.4} s, numeric {:.4} s wall ({:.2} s CPU together), factor values {} (supernodal: {})",
             median(t_sym),
             median(t_num),
+            median(c_fac),
             sym.factor_len(),
             sym.is_supernodal()
         );
@@ -161,18 +184,20 @@ fn main() {
         println!("40-column solve: {:.4} s", t.elapsed().as_secs_f64());
 
         let config = LanczosConfig::default();
-        let mut times = Vec::new();
+        let (mut times, mut cpus) = (Vec::new(), Vec::new());
         let mut last = None;
         for _ in 0..reps {
-            let t = Instant::now();
-            let r = lanczos_with_factorization(l.view(), &mass, &fact, 40, &config).unwrap();
-            times.push(t.elapsed().as_secs_f64());
+            let (r, w, c) =
+                timed(|| lanczos_with_factorization(l.view(), &mass, &fact, 40, &config).unwrap());
+            times.push(w);
+            cpus.push(c);
             last = Some(r);
         }
         let r = last.unwrap();
         let lanczos_time = median(times);
+        let lanczos_cpu = median(cpus);
         println!(
-            "lanczos 40 pairs (b = {}): {:.4} s (+ factorization), {} operator applications in {} block solves, {} restarts, {} deflation checks, max residual {:.2e}, λ₁..λ₄ = {:.5?}, λ₄₀ = {:.5}",
+            "lanczos 40 pairs (b = {}): {:.4} s wall, {lanczos_cpu:.2} s CPU (+ factorization), {} operator applications in {} block solves, {} restarts, {} deflation checks, max residual {:.2e}, λ₁..λ₄ = {:.5?}, λ₄₀ = {:.5}",
             config.block_size,
             lanczos_time,
             r.stats.operator_applications,
@@ -205,19 +230,22 @@ fn main() {
             );
         }
         let x0 = Block::from_columns(n, &cols).unwrap();
-        let mut times = Vec::new();
+        let (mut times, mut cpus) = (Vec::new(), Vec::new());
         let mut last = None;
         for _ in 0..reps {
-            let t = Instant::now();
-            let s = subspace_iteration(l.view(), &mass, &fact, &x0, 10, &SubspaceConfig::default())
-                .unwrap();
-            times.push(t.elapsed().as_secs_f64());
+            let (s, w, c) = timed(|| {
+                subspace_iteration(l.view(), &mass, &fact, &x0, 10, &SubspaceConfig::default())
+                    .unwrap()
+            });
+            times.push(w);
+            cpus.push(c);
             last = Some(s);
         }
         let s = last.unwrap();
         println!(
-            "subspace 10 pairs (p = 20) from 1e-3 perturbation: {:.4} s, {} iterations, {} operator applications, max residual {:.2e}",
+            "subspace 10 pairs (p = 20) from 1e-3 perturbation: {:.4} s wall, {:.2} s CPU, {} iterations, {} operator applications, max residual {:.2e}",
             median(times),
+            median(cpus),
             s.stats.iterations,
             s.stats.operator_applications,
             s.residuals.iter().fold(0.0f64, |a, &b| a.max(b))
@@ -243,7 +271,7 @@ fn main() {
                 params,
             );
             let mut buf = MemBuffer::new(req);
-            let t = Instant::now();
+            let (t, c) = (Instant::now(), cpu_s());
             let info = faer::matrix_free::eigen::partial_self_adjoint_eigen(
                 vecs.as_mut(),
                 &mut vals,
@@ -255,6 +283,7 @@ fn main() {
                 params,
             );
             let tf = t.elapsed().as_secs_f64();
+            let cf = cpu_s() - c;
             let mut lam: Vec<f64> = vals.iter().map(|mu| sigma + 1.0 / mu).collect();
             lam.sort_by(f64::total_cmp);
             let err = lam
@@ -263,9 +292,10 @@ fn main() {
                 .map(|(a, b)| (a - b).abs() / (b.abs() + 1.0))
                 .fold(0.0f64, f64::max);
             println!(
-                "faer partial_self_adjoint_eigen 40 pairs (min 80 / max 160): {tf:.4} s, {} converged, max |Δλ|/(|λ|+1) vs ours {err:.1e}; ours is {:.1}x faster",
+                "faer partial_self_adjoint_eigen 40 pairs (min 80 / max 160): {tf:.4} s wall, {cf:.2} s CPU, {} converged, max |Δλ|/(|λ|+1) vs ours {err:.1e}; ours is {:.1}x faster (wall), {:.1}x (CPU)",
                 info.n_converged_eigen,
-                tf / lanczos_time
+                tf / lanczos_time,
+                cf / lanczos_cpu
             );
         }
         println!("peak RSS so far: {:.0} MiB", peak_mib());

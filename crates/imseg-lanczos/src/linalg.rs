@@ -89,6 +89,9 @@ pub(crate) fn orthonormalize_block(
 ) -> (Mat<f64>, usize) {
     let n = w.nrows();
     let b = w.ncols();
+    if let Some(r) = cholesky_qr2(mass, w, norms0) {
+        return (r, 0);
+    }
     let empty = Mat::<f64>::zeros(n, 0);
     let mut r = Mat::<f64>::zeros(b, b);
     let mut refills = 0;
@@ -155,9 +158,21 @@ fn scale_col(w: &mut Mat<f64>, j: usize, s: f64) {
 
 /// `‖x‖_M` of a single column.
 fn m_norm(mass: &MassOp<'_>, x: MatRef<'_, f64>) -> f64 {
-    let mx = mass_mul(mass, x);
-    let d = tn(x, mx.as_ref());
-    d[(0, 0)].max(0.0).sqrt()
+    let xs = x
+        .col(0)
+        .try_as_col_major()
+        .expect("contiguous column")
+        .as_slice();
+    let q = match mass {
+        MassOp::Identity(_) => xs.iter().map(|a| a * a).sum::<f64>(),
+        MassOp::Diagonal(d) => xs.iter().zip(d.iter()).map(|(a, m)| a * a * m).sum::<f64>(),
+        MassOp::Sparse(..) => {
+            let mut mx = vec![0.0; xs.len()];
+            mass.mul_vec(xs, &mut mx);
+            xs.iter().zip(&mx).map(|(a, b)| a * b).sum::<f64>()
+        }
+    };
+    q.max(0.0).sqrt()
 }
 
 /// One classical Gram–Schmidt pass of column `j` of `w` against `v` and columns `0..j` of `w`.
@@ -223,4 +238,73 @@ pub(crate) fn sym_eig(h: MatRef<'_, f64>) -> (Vec<f64>, Mat<f64>) {
         sorted_u.col_mut(dst).copy_from(u.col(src));
     }
     (sorted_v, sorted_u)
+}
+
+/// Cholesky QR twice in the M-inner product (Yamamoto et al., "Roundoff error analysis of the
+/// CholeskyQR2 algorithm", ETNA 44, 2015): two Gram matrices and two triangular updates, all
+/// level-3. Applies only when the block is well conditioned: every pivot must keep at least half of
+/// its column's norm (no cancellation, so no rounding along the basis gets magnified) and
+/// `1e-10` of its norm before orthogonalization. Otherwise `w` is left untouched and `None`
+/// returned; the column-by-column path then deals with dependence and refills.
+fn cholesky_qr2(mass: &MassOp<'_>, w: &mut Mat<f64>, norms0: &[f64]) -> Option<Mat<f64>> {
+    let b = w.ncols();
+    let mut total = Mat::<f64>::identity(b, b);
+    for pass in 0..2 {
+        let mw = mass_mul(mass, w.as_ref());
+        let g = tn(w.as_ref(), mw.as_ref());
+        let r = small_cholesky(&g)?;
+        for j in 0..b {
+            let col_norm = g[(j, j)].max(0.0).sqrt();
+            if pass == 0 && (r[(j, j)] < 0.5 * col_norm || r[(j, j)] <= 1e-10 * norms0[j]) {
+                return None;
+            }
+        }
+        // W ← W R⁻¹ (R upper triangular), R_total ← R R_total.
+        let rinv = upper_inverse(&r);
+        let updated = nn(w.as_ref(), rinv.as_ref());
+        w.as_mut().copy_from(updated.as_ref());
+        total = nn(r.as_ref(), total.as_ref());
+    }
+    Some(total)
+}
+
+/// Upper-triangular `R` with `RᵀR = G`, or `None` when a pivot is not positive.
+fn small_cholesky(g: &Mat<f64>) -> Option<Mat<f64>> {
+    let b = g.nrows();
+    let mut r = Mat::<f64>::zeros(b, b);
+    for j in 0..b {
+        let mut d = g[(j, j)];
+        for k in 0..j {
+            d -= r[(k, j)] * r[(k, j)];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return None;
+        }
+        let rjj = d.sqrt();
+        r[(j, j)] = rjj;
+        for i in j + 1..b {
+            let mut s = g[(j, i)];
+            for k in 0..j {
+                s -= r[(k, j)] * r[(k, i)];
+            }
+            r[(j, i)] = s / rjj;
+        }
+    }
+    Some(r)
+}
+
+fn upper_inverse(r: &Mat<f64>) -> Mat<f64> {
+    let b = r.nrows();
+    let mut inv = Mat::<f64>::zeros(b, b);
+    for j in 0..b {
+        inv[(j, j)] = 1.0 / r[(j, j)];
+        for i in (0..j).rev() {
+            let mut s = 0.0;
+            for k in i + 1..=j {
+                s += r[(i, k)] * inv[(k, j)];
+            }
+            inv[(i, j)] = -s / r[(i, i)];
+        }
+    }
+    inv
 }

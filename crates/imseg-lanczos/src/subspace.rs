@@ -147,27 +147,37 @@ pub fn subspace_iteration(
         stats.operator_applications += p - locked;
         let active = p - locked;
         let accelerate = config.accelerate && !stalled;
-        let mut search = if accelerate {
+        let search = if accelerate {
             // [X_active, Y, X_previous]: the Ritz vectors over this space are at least as good
             // as over Y alone, and the previous iterate adds CG-like momentum (Knyazev 2001).
+            // X_active is already M-orthonormal (and orthogonal to the locked vectors), so only
+            // the new part [Y, X_previous] is orthogonalized, as one block.
             let extra = prev.as_ref().map_or(0, |b| b.ncols());
+            let mut rest = Mat::<f64>::zeros(n, active + extra);
+            rest.as_mut().subcols_mut(0, active).copy_from(y.as_ref());
+            if let Some(pb) = &prev {
+                rest.as_mut()
+                    .subcols_mut(active, extra)
+                    .copy_from(pb.as_ref());
+            }
+            let against = xl.subcols(0, p);
+            let norms0 = col_m_norms(&m, rest.as_ref());
+            orth_against(&m, against, rest.as_mut());
+            orthonormalize_block(&m, against, &mut rest, &norms0, &mut rng);
             let mut s = Mat::<f64>::zeros(n, 2 * active + extra);
             s.as_mut()
                 .subcols_mut(0, active)
                 .copy_from(xl.subcols(locked, active));
-            s.as_mut().subcols_mut(active, active).copy_from(y.as_ref());
-            if let Some(pb) = &prev {
-                s.as_mut()
-                    .subcols_mut(2 * active, extra)
-                    .copy_from(pb.as_ref());
-            }
+            s.as_mut()
+                .subcols_mut(active, active + extra)
+                .copy_from(rest.as_ref());
             s
         } else {
+            let norms0 = col_m_norms(&m, y.as_ref());
+            orth_against(&m, locked_part, y.as_mut());
+            orthonormalize_block(&m, locked_part, &mut y, &norms0, &mut rng);
             y
         };
-        let norms0 = col_m_norms(&m, search.as_ref());
-        orth_against(&m, locked_part, search.as_mut());
-        orthonormalize_block(&m, locked_part, &mut search, &norms0, &mut rng);
         let (mut av, mut ax, mut ar) = finalize(&l, &m, search.as_ref());
         if accelerate {
             prev = Some(xl.subcols(locked, active).to_owned());
