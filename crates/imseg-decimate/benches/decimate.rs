@@ -95,8 +95,8 @@ fn bench(name: &str, fine: &TriangleSoup, runs: usize) {
     let indices: Vec<u32> = fine.triangles.iter().flatten().copied().collect();
     let adapter =
         meshopt::VertexDataAdapter::new(meshopt::typed_to_bytes(&flat), 12, 0).expect("adapter");
-    let target_faces = (TARGET as f64 * fine.triangles.len() as f64 / fine.positions.len() as f64)
-        .round() as usize;
+    // The backend's conversion: an interior collapse removes one vertex and two faces.
+    let target_faces = fine.triangles.len() - 2 * (fine.positions.len() - TARGET);
     let (t_mo, _) = time(runs, || {
         meshopt::simplify(
             &indices,

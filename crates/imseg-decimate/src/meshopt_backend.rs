@@ -22,8 +22,8 @@ pub(crate) struct MeshoptResult {
     pub(crate) error: f64,
 }
 
-/// Runs `meshopt::simplify` towards `target_vertices` (converted to an index count with the
-/// input's face-to-vertex ratio) or, when `target_vertices == 0`, towards `max_error`
+/// Runs `meshopt::simplify` towards `target_vertices` (converted to an index count by
+/// Euler's formula) or, when `target_vertices == 0`, towards `max_error`
 /// (absolute length).
 pub(crate) fn simplify(
     triangles: &[[u32; 3]],
@@ -42,8 +42,12 @@ pub(crate) fn simplify(
         options |= meshopt::SimplifyOptions::LockBorder;
     }
     let (mut target_index_count, target_error) = if target_vertices > 0 {
-        let ratio = triangles.len() as f64 / n as f64;
-        let faces = (target_vertices as f64 * ratio).round() as usize;
+        // An interior collapse removes one vertex and two faces (Euler), so this face count
+        // corresponds to exactly `target_vertices` on a closed mesh, and to at most that many
+        // with boundary (a boundary collapse removes only one face).
+        let faces = triangles
+            .len()
+            .saturating_sub(2 * n.saturating_sub(target_vertices));
         (faces * 3, f32::MAX)
     } else {
         (0, max_error as f32)
