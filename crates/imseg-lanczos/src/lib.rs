@@ -16,7 +16,9 @@
 //! symmetric storage, `usize` indices) and a [`Mass`]; dense blocks are [`Block`]s.
 //!
 //! Conventions: eigenvalues ascending; eigenvectors M-orthonormal (`XᵀMX = I`); the residual of
-//! a pair is `‖Lx − λMx‖_{M⁻¹} / ((|λ| + 1) ‖x‖_M)` (see [`residuals`]). All computation is
+//! a pair is `‖Lx − λMx‖_{M⁻¹} / ((|λ| + 1) ‖x‖_M)` (see [`residuals`]); a pair is converged when
+//! it meets the tolerance or lies at the rounding floor of that residual
+//! ([`SolveStats::residual_floor`]). All computation is
 //! sequential in a fixed order and seeded, so output is bit-identical on any thread count.
 //!
 //! ```

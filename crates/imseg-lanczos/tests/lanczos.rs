@@ -220,3 +220,39 @@ fn deterministic_across_runs_and_thread_pools() {
         );
     }
 }
+
+#[test]
+fn cube_grid_sixfold_multiplicities() {
+    // 9 × 9 × 9 grid (path ⊕ path ⊕ path): α_i + α_j + α_k with distinct i, j, k has
+    // multiplicity 6, e.g. λ = α₀ + α₁ + α₂ is the 11th–16th eigenvalue.
+    let p = path(9);
+    let l = kron_sum(&kron_sum(&p, &p), &p);
+    let a = path_spectrum(9);
+    let mut exact: Vec<f64> = Vec::new();
+    for i in 0..9 {
+        for j in 0..9 {
+            for k in 0..9 {
+                exact.push(a[i] + a[j] + a[k]);
+            }
+        }
+    }
+    exact.sort_by(f64::total_cmp);
+    let nev = 20;
+    let r = lanczos(l.view(), &Mass::Identity, nev, &cfg()).unwrap();
+    for k in 0..nev {
+        assert_close(
+            r.eigenvalues[k],
+            exact[k],
+            1e-11,
+            1e-9,
+            &format!("cube λ{k}"),
+        );
+    }
+    // Six equal values among the wanted ones: the multiplicity is resolved, not approximated.
+    let six = r
+        .eigenvalues
+        .iter()
+        .filter(|&&x| (x - (a[0] + a[1] + a[2])).abs() < 1e-9)
+        .count();
+    assert_eq!(six, 6);
+}
