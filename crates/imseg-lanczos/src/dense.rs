@@ -76,7 +76,7 @@ pub(crate) fn dense_pairs(
     let c = nn(nn(w.as_ref(), ld.as_ref()).as_ref(), w.as_ref());
     let (_, y) = sym_eig(c.as_ref());
     let x = nn(w.as_ref(), y.as_ref().subcols(0, nev));
-    let (vals, block, res) = finalize(l, m, x.as_ref());
+    let (vals, block, res) = finalize(l, m, x.as_ref(), nev);
     Ok(Eigenpairs {
         eigenvalues: vals,
         eigenvectors: block,

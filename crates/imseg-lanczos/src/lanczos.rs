@@ -322,7 +322,7 @@ fn run(
             }
         }
         let x = nn(v.as_ref().subcols(0, nb), sk.as_ref());
-        let (vals, block, res) = finalize(l, m, x.as_ref());
+        let (vals, block, res) = finalize(l, m, x.as_ref(), x.ncols());
         let excess = res
             .iter()
             .zip(&vals)
@@ -441,7 +441,7 @@ fn not_converged(
     let k = nev.min(nb);
     let sk = top_columns(&s, k);
     let x = nn(v.as_ref().subcols(0, nb), sk.as_ref());
-    let (vals, block, res) = finalize(l, m, x.as_ref());
+    let (vals, block, res) = finalize(l, m, x.as_ref(), x.ncols());
     let n_converged = count_accepted(&res, &vals, config.tol, stats.residual_floor);
     let max_residual = res.iter().fold(0.0f64, |a, &r| a.max(r));
     Err(EigenError::NotConverged {

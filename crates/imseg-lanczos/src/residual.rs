@@ -100,11 +100,13 @@ pub(crate) fn m_orth_error_mat(m: &MassOp<'_>, x: MatRef<'_, f64>) -> f64 {
 }
 
 /// Final Rayleigh–Ritz of an M-orthonormal block `x` (#V by k) with `L`: returns eigenvalues
-/// ascending, the rotated block (sign-normalized: largest-magnitude entry positive) and residuals.
+/// ascending, the rotated block (sign-normalized: largest-magnitude entry positive) and residuals,
+/// all for the `keep` lowest Ritz pairs only.
 pub(crate) fn finalize(
     l: &Csr<'_>,
     m: &MassOp<'_>,
     x: MatRef<'_, f64>,
+    keep: usize,
 ) -> (Vec<f64>, Block, Vec<f64>) {
     let n = l.n;
     let k = x.ncols();
@@ -118,10 +120,11 @@ pub(crate) fn finalize(
         l.mul_vec(xj, lx.col_as_slice_mut(j));
     }
     let g = tn(x, lx.as_ref());
-    let (vals, s) = crate::linalg::sym_eig(g.as_ref());
-    let rotated = crate::linalg::nn(x, s.as_ref());
+    let (mut vals, s) = crate::linalg::sym_eig(g.as_ref());
+    vals.truncate(keep);
+    let rotated = crate::linalg::nn(x, s.as_ref().subcols(0, keep));
     let mut block = Block::from_mat(rotated.as_ref());
-    for j in 0..k {
+    for j in 0..keep {
         let c = block.col_mut(j);
         let mut best = 0.0f64;
         for &v in c.iter() {

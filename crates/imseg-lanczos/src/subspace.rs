@@ -109,7 +109,7 @@ pub fn subspace_iteration(
     let empty = Mat::<f64>::zeros(n, 0);
     let norms0 = col_m_norms(&m, q.as_ref());
     orthonormalize_block(&m, empty.as_ref(), &mut q, &norms0, &mut rng);
-    let (mut vals, mut x, mut res) = finalize(&l, &m, q.as_ref());
+    let (mut vals, mut x, mut res) = finalize(&l, &m, q.as_ref(), p);
     stats.residual_history.push(max_wanted(&res, nev));
     let mut prev: Option<Mat<f64>> = None;
     let mut prev_locked = 0;
@@ -178,12 +178,9 @@ pub fn subspace_iteration(
             orthonormalize_block(&m, locked_part, &mut y, &norms0, &mut rng);
             y
         };
-        let (mut av, mut ax, mut ar) = finalize(&l, &m, search.as_ref());
+        let (av, ax, ar) = finalize(&l, &m, search.as_ref(), active);
         if accelerate {
             prev = Some(xl.subcols(locked, active).to_owned());
-            av.truncate(active);
-            ar.truncate(active);
-            ax = ax.columns(0, active);
         }
 
         // Merge locked and new active pairs, ascending by eigenvalue.
