@@ -37,6 +37,14 @@ const MARGIN_R: f64 = 150.0;
 const MARGIN_T: f64 = 36.0;
 const MARGIN_B: f64 = 48.0;
 
+/// The file name of `path` without folders, for plot titles.
+pub fn file_name(path: &std::path::Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
 /// Renders panels stacked vertically into one SVG document.
 pub fn render(panels: &[Panel]) -> String {
     let height = PANEL_H * panels.len() as f64;
@@ -68,7 +76,8 @@ fn draw_panel(s: &mut String, p: &Panel, y0: f64) {
     if xmin > xmax {
         (xmin, xmax, ymin, ymax) = (0.0, 1.0, 0.0, 1.0);
     }
-    if ymin > 0.0 && ymin < 0.3 * ymax {
+    // Start at zero when the data nearly does (a band starts at λ₀ ≈ 0, often -1e-13).
+    if ymin.abs() <= 1e-6 * (ymax - ymin).abs() || (ymin > 0.0 && ymin < 0.3 * ymax) {
         ymin = 0.0;
     }
     if xmax - xmin < 1e-300 {

@@ -126,7 +126,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
         guard.write(p, |w| w.write_all(csv.as_bytes()))?;
     }
     if let Some(p) = &args.plot {
-        let svg = plot(&levels, &deviations, &args.mesh.display().to_string());
+        let svg = plot(&levels, &deviations, &crate::plot::file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
     }
     let report = json!({

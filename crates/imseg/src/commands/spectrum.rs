@@ -43,7 +43,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     };
     let report = report(&band, n, loaded.soup.n_faces(), args);
     if let Some(p) = &args.plot {
-        let svg = plot(&band, &report, &args.mesh.display().to_string());
+        let svg = plot(&band, &report, &crate::plot::file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
     }
     if args.json {
