@@ -390,6 +390,14 @@ impl TriangleGrid {
     pub(crate) fn closest(&self, p: [f64; 3], pos: &[[f64; 3]], tris: &[[u32; 3]]) -> Hit {
         let c = Self::cell_of_raw(p, self.lo, self.cell, self.dims);
         let max_ring = self.dims.iter().copied().max().unwrap_or(1);
+        // Distance from p to the faces of its own cell (0 if p lies outside the grid): after
+        // ring k every unvisited cell is at least k cells plus this margin away.
+        let margin = (0..3)
+            .map(|k| {
+                let lo = self.lo[k] + c[k] as f64 * self.cell;
+                (p[k] - lo).min(lo + self.cell - p[k]).max(0.0)
+            })
+            .fold(f64::INFINITY, f64::min);
         let mut best: Option<Hit> = None;
         for ring in 0..=max_ring {
             let lo = c.map(|x| x.saturating_sub(ring));
@@ -418,7 +426,7 @@ impl TriangleGrid {
                 }
             }
             if let Some(b) = best {
-                let reach = ring as f64 * self.cell;
+                let reach = ring as f64 * self.cell + margin;
                 if b.dist2 <= reach * reach {
                     return b;
                 }
