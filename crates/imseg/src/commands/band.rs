@@ -206,8 +206,11 @@ fn leading_within(dev: &[f64], tol: f64) -> usize {
     dev.iter().skip(1).take_while(|&&d| d <= tol).count()
 }
 
+/// The points of one level's line, from its index and data.
+type PointsOf<'a> = dyn Fn(usize, &Level) -> Vec<(f64, f64)> + 'a;
+
 fn plot(levels: &[Level], deviations: &[Vec<f64>], title: &str) -> String {
-    let series = |f: &dyn Fn(usize, &Level) -> Vec<(f64, f64)>| -> Vec<Series> {
+    let series = |f: &PointsOf| -> Vec<Series> {
         levels
             .iter()
             .enumerate()

@@ -63,15 +63,17 @@ pub fn write_picture(
     labels: &[u32],
     p: &PictureArgs,
 ) -> CmdResult {
-    let mut options = RenderOptions::default();
-    options.width = p.size;
-    options.height = p.size;
-    options.views = p.views;
-    options.boundary_lines = !p.no_boundaries;
-    options.up_axis = match p.up {
-        UpArg::X => UpAxis::X,
-        UpArg::Y => UpAxis::Y,
-        UpArg::Z => UpAxis::Z,
+    let options = RenderOptions {
+        width: p.size,
+        height: p.size,
+        views: p.views,
+        boundary_lines: !p.no_boundaries,
+        up_axis: match p.up {
+            UpArg::X => UpAxis::X,
+            UpArg::Y => UpAxis::Y,
+            UpArg::Z => UpAxis::Z,
+        },
+        ..RenderOptions::default()
     };
     let image: Image = {
         let _stage = progress::stage(format!("rendering {} triangles", soup.n_faces()));

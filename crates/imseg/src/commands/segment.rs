@@ -17,7 +17,7 @@ use crate::failure::{Classify, CmdResult, input};
 use crate::load::{Loaded, load};
 use crate::output::Guard;
 use crate::progress;
-use crate::render::label_colors;
+use crate::render::{label_colors, palette};
 
 /// Where the outputs go.
 struct Outputs {
@@ -282,6 +282,8 @@ fn report(r: &Segmentation, loaded: &Loaded, input_labels: &[Vec<u32>]) -> serde
             "k": l.k,
             "segments": l.n_segments,
             "segment_sizes": l.segment_sizes,
+            // The RGB colour of each segment in the PLY and PNG outputs.
+            "segment_colors": palette(l.n_segments),
             "input_faces_labelled": labels.len(),
             "kmeans_iterations": l.kmeans_iterations,
             "kmeans_converged": l.kmeans_converged,
