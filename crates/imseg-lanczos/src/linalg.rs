@@ -308,3 +308,62 @@ fn upper_inverse(r: &Mat<f64>) -> Mat<f64> {
     }
     inv
 }
+
+/// An M-orthonormal basis of the part of `span(w)` M-orthogonal to `v`, possibly with fewer
+/// columns than `w`: SVQB (A. Stathopoulos, K. Wu, "A block orthogonalization procedure with
+/// constant synchronization requirements", SIAM J. Sci. Comput. 23, 2002), done twice, each time
+/// after Gram–Schmidt against `v`. Columns whose remainder falls below `1e-10` of `norms0` and
+/// directions of the scaled Gram matrix below `1e-12` of its largest eigenvalue are dropped. All
+/// level-3, which matters for the nearly dependent search spaces of accelerated subspace
+/// iteration. `v` must be M-orthonormal.
+pub(crate) fn svqb_against(
+    mass: &MassOp<'_>,
+    v: MatRef<'_, f64>,
+    w: Mat<f64>,
+    norms0: &[f64],
+) -> Mat<f64> {
+    let mut w = w;
+    let mut norms0: Vec<f64> = norms0.to_vec();
+    for _ in 0..2 {
+        orth_against(mass, v, w.as_mut());
+        let keep: Vec<usize> = (0..w.ncols())
+            .filter(|&j| {
+                let nr = m_norm(mass, w.as_ref().subcols(j, 1));
+                nr > 1e-10 * norms0[j] && nr > 0.0
+            })
+            .collect();
+        let mut wk = Mat::<f64>::zeros(w.nrows(), keep.len());
+        for (dst, &src) in keep.iter().enumerate() {
+            wk.col_mut(dst).copy_from(w.col(src));
+        }
+        if keep.is_empty() {
+            return wk;
+        }
+        let mw = mass_mul(mass, wk.as_ref());
+        let g = tn(wk.as_ref(), mw.as_ref());
+        let k = keep.len();
+        let d: Vec<f64> = (0..k)
+            .map(|j| 1.0 / g[(j, j)].max(f64::MIN_POSITIVE).sqrt())
+            .collect();
+        let mut gs = Mat::<f64>::zeros(k, k);
+        for j in 0..k {
+            for i in 0..k {
+                gs[(i, j)] = g[(i, j)] * d[i] * d[j];
+            }
+        }
+        let (vals, q) = sym_eig(gs.as_ref());
+        let top = vals.last().copied().unwrap_or(0.0);
+        let kept: Vec<usize> = (0..k).filter(|&j| vals[j] > 1e-12 * top).collect();
+        // Transform: W ← W D Q_kept Λ_kept^{-1/2}.
+        let mut t = Mat::<f64>::zeros(k, kept.len());
+        for (c, &j) in kept.iter().enumerate() {
+            let s = 1.0 / vals[j].sqrt();
+            for i in 0..k {
+                t[(i, c)] = d[i] * q[(i, j)] * s;
+            }
+        }
+        w = nn(wk.as_ref(), t.as_ref());
+        norms0 = vec![1.0; w.ncols()];
+    }
+    w
+}

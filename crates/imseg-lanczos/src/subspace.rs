@@ -16,7 +16,7 @@
 //! 23 (2001) — the accelerated search space `[X, T X, X_previous]`.
 
 use crate::factor::Factorization;
-use crate::linalg::{col_m_norms, mass_mul, orth_against, orthonormalize_block};
+use crate::linalg::{col_m_norms, mass_mul, orth_against, orthonormalize_block, svqb_against};
 use crate::residual::{check_block, count_accepted, finalize, rounding_floor};
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{Block, EigenError, Eigenpairs, SolveStats};
@@ -162,14 +162,13 @@ pub fn subspace_iteration(
             }
             let against = xl.subcols(0, p);
             let norms0 = col_m_norms(&m, rest.as_ref());
-            orth_against(&m, against, rest.as_mut());
-            orthonormalize_block(&m, against, &mut rest, &norms0, &mut rng);
-            let mut s = Mat::<f64>::zeros(n, 2 * active + extra);
+            let rest = svqb_against(&m, against, rest, &norms0);
+            let mut s = Mat::<f64>::zeros(n, active + rest.ncols());
             s.as_mut()
                 .subcols_mut(0, active)
                 .copy_from(xl.subcols(locked, active));
             s.as_mut()
-                .subcols_mut(active, active + extra)
+                .subcols_mut(active, rest.ncols())
                 .copy_from(rest.as_ref());
             s
         } else {
