@@ -265,7 +265,9 @@ mod tests {
         let dev = relative_deviation(&values, &reference);
         assert!(dev[0] < 1e-11);
         assert_eq!(leading_within(&dev, 0.01), 1);
-        assert_eq!(leading_within(&dev, 0.02), 1);
+        // Index 2 deviates by 1.5 %: it stops the 1 % count, and from 2 % on the run goes to
+        // index 3; index 4 (12.5 %) ends every run below 20 %.
+        assert_eq!(leading_within(&dev, 0.02), 3);
         assert_eq!(leading_within(&dev, 0.05), 3);
         assert_eq!(leading_within(&dev, 0.2), 4);
     }
