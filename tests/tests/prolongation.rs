@@ -55,16 +55,18 @@ fn prolongate_orthonormal(p: &CsMat<f64>, x: &Block, width: usize, mass: &[f64])
     out
 }
 
-/// Largest principal-angle sine bound between the first `width` fine eigenvectors and the
-/// prolongated coarse ones, for the barycentric `P` and the representative map.
-fn angles(fine: &TriangleSoup, target: usize, width: usize) -> (f64, f64) {
+/// How far the first `width` fine eigenvectors lie from the span of the first `width + guard`
+/// prolongated coarse ones (the seed block of the refinement, which carries guard vectors for
+/// exactly this reason): the largest sine bound over the fine vectors, for the barycentric `P`
+/// and for the representative map. With `guard = 0` it bounds the largest principal angle.
+fn angles(fine: &TriangleSoup, target: usize, width: usize, guard: usize) -> (f64, f64) {
     let d = decimate_triangles(
         &fine.triangles,
         &fine.positions,
         &DecimateConfig::with_target(Target::Vertices(target)),
     )
     .unwrap();
-    let (coarse_pairs, _) = pairs(&d.positions, &d.triangles, width);
+    let (coarse_pairs, _) = pairs(&d.positions, &d.triangles, width + guard);
     let (fine_pairs, m) = pairs(&fine.positions, &fine.triangles, width + 1);
     assert!(
         fine_pairs.eigenvalues[width - 1] < 0.99 * fine_pairs.eigenvalues[width],
@@ -73,8 +75,8 @@ fn angles(fine: &TriangleSoup, target: usize, width: usize) -> (f64, f64) {
     );
     let reference = fine_pairs.eigenvectors.columns(0, width);
     let worst = |p: &CsMat<f64>| {
-        let x = prolongate_orthonormal(p, &coarse_pairs.eigenvectors, width, &m);
-        common::subspace_distance(&reference, &x, &m)
+        let x = prolongate_orthonormal(p, &coarse_pairs.eigenvectors, width + guard, &m);
+        common::subspace_distance(&x, &reference, &m)
             .into_iter()
             .fold(0.0_f64, f64::max)
     };
@@ -91,7 +93,7 @@ fn sphere_low_eigenspace_survives_decimation() {
     // l ≤ 2 (9 functions) and l ≤ 3 (16): complete multiplets, so the subspaces are well defined.
     let fine = generators::icosphere(5);
     for width in [9, 16] {
-        let (bary, repr) = angles(&fine, 2000, width);
+        let (bary, repr) = angles(&fine, 2000, width, 0);
         eprintln!(
             "sphere 10242 → 2000, first {width}: sin θ ≤ {bary:.2e} (barycentric P), {repr:.2e} (representative)"
         );
@@ -108,7 +110,7 @@ fn torus_low_eigenspace_survives_decimation() {
     let fine = generators::torus(1.0, 0.4, 120, 48);
     // The torus spectrum has multiplicity 2 (cos/sin around the axis); width 5 ends at a gap:
     // 1 constant + two pairs.
-    let (bary, repr) = angles(&fine, 2000, 5);
+    let (bary, repr) = angles(&fine, 2000, 5, 0);
     eprintln!(
         "torus 5760 → 2000, first 5: sin θ ≤ {bary:.2e} (barycentric P), {repr:.2e} (representative)"
     );
@@ -129,10 +131,18 @@ fn psb_low_eigenspace_survives_decimation() {
             .rev()
             .find(|&w| fine_pairs.eigenvalues[w - 1] < 0.95 * fine_pairs.eigenvalues[w])
             .expect("some gap among the first 10");
-        let (bary, repr) = angles(&fine, 2000, width);
+        // Without guard vectors a near-degenerate pair straddling the cut can swap between the
+        // levels; the refinement's seed block has max(4, k/2) guards, so measure with 4.
+        let (bare, _) = angles(&fine, 2000, width, 0);
+        let (bary, repr) = angles(&fine, 2000, width, 4);
         eprintln!(
-            "PSB {id} → 2000, first {width}: sin θ ≤ {bary:.2e} (barycentric P), {repr:.2e} (representative)"
+            "PSB {id} → 2000, first {width}: sin θ ≤ {bare:.2e} without guards, {bary:.2e} with 4 \
+             guards (barycentric P), {repr:.2e} (representative, 4 guards)"
         );
-        assert!(bary < 0.15, "PSB {id}: {bary}");
+        assert!(bary < 0.1, "PSB {id}: {bary}");
+        assert!(
+            bary <= repr + 1e-12,
+            "PSB {id}: barycentric {bary} vs representative {repr}"
+        );
     }
 }
