@@ -1,9 +1,183 @@
-//! `imseg eval` (being written by the evaluation helper).
+//! `imseg eval`: the Princeton Segmentation Benchmark metrics of a predicted `.seg` against one
+//! or more ground truths.
+//!
+//! The labels refer to the faces of the mesh file *as read* (PSB `.seg` files have one line per
+//! face of the `.off`), so the metrics are computed on the uncleaned input soup: its face areas
+//! weight the Hamming distance, its edges carry the cut distances. The definitions and the
+//! benchmark's weighting are documented in `imseg_segment::metrics`; the mean over the truths
+//! is `evaluate_many` (Cut Discrepancy averaged over the truths where it is defined).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use imseg_halfedge::TriangleSoup;
+use imseg_segment::metrics::{Metrics, evaluate, evaluate_many};
+use serde_json::json;
 
 use crate::cli::EvalArgs;
-use crate::failure::{CmdResult, Failure};
+use crate::commands::{print_json, print_text};
+use crate::failure::{Classify, CmdResult, input};
 
 /// Runs `imseg eval`.
-pub fn run(_args: &EvalArgs) -> CmdResult {
-    Err(Failure::Runtime(anyhow::anyhow!("imseg eval is being written")))
+pub fn run(args: &EvalArgs) -> CmdResult {
+    let mesh = imseg_halfedge::io::read_path(&args.mesh)
+        .input_err(format!("cannot read {}", args.mesh.display()))?;
+    let pred = read_labels(&args.pred, &args.mesh, &mesh)?;
+    let truths: Vec<Vec<u32>> = args
+        .truths
+        .iter()
+        .map(|t| read_labels(t, &args.mesh, &mesh))
+        .collect::<CmdResult<_>>()?;
+    let per_truth: Vec<Metrics> = truths
+        .iter()
+        .map(|t| evaluate(&mesh.positions, &mesh.triangles, &pred, t))
+        .collect::<Result<_, _>>()
+        .input_err(format!("{}: cannot evaluate", args.mesh.display()))?;
+    let mean = evaluate_many(&mesh.positions, &mesh.triangles, &pred, &truths)
+        .input_err(format!("{}: cannot evaluate", args.mesh.display()))?;
+    let rows: Vec<Row> = args
+        .truths
+        .iter()
+        .zip(&truths)
+        .zip(&per_truth)
+        .map(|((path, labels), m)| Row {
+            path: path.clone(),
+            segments: count_segments(labels),
+            metrics: *m,
+        })
+        .collect();
+    if args.json {
+        print_json(&json!({
+            "mesh": args.mesh.display().to_string(),
+            "faces": mesh.n_faces(),
+            "pred": args.pred.display().to_string(),
+            "pred_segments": count_segments(&pred),
+            "truths": rows.iter().map(|r| {
+                let mut v = metrics_json(&r.metrics);
+                v["file"] = json!(r.path.display().to_string());
+                v["segments"] = json!(r.segments);
+                v
+            }).collect::<Vec<_>>(),
+            "mean": metrics_json(&mean),
+        }));
+    } else {
+        print_text(&human(args, &mesh, count_segments(&pred), &rows, &mean));
+    }
+    Ok(())
+}
+
+/// One ground truth and the metrics of the prediction against it.
+struct Row {
+    path: PathBuf,
+    segments: usize,
+    metrics: Metrics,
+}
+
+/// Reads a `.seg` file and checks it has one label per face of `mesh` (an input error naming
+/// both files otherwise).
+pub fn read_labels(path: &Path, mesh_path: &Path, mesh: &TriangleSoup) -> CmdResult<Vec<u32>> {
+    let labels = imseg_halfedge::io::read_seg_path(path)
+        .input_err(format!("cannot read labels {}", path.display()))?;
+    if labels.len() != mesh.n_faces() {
+        return Err(input(format!(
+            "{}: {} labels, but {} has {} faces (one label per face of the file is needed)",
+            path.display(),
+            labels.len(),
+            mesh_path.display(),
+            mesh.n_faces()
+        )));
+    }
+    Ok(labels)
+}
+
+/// The number of distinct labels.
+pub fn count_segments(labels: &[u32]) -> usize {
+    let mut sorted = labels.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    sorted.len()
+}
+
+/// The metrics as a JSON object with the field names of [`Metrics`] (Cut Discrepancy `null`
+/// when undefined).
+pub fn metrics_json(m: &Metrics) -> serde_json::Value {
+    json!({
+        "rand_index_error": m.rand_index_error,
+        "hamming": m.hamming,
+        "hamming_rm": m.hamming_rm,
+        "hamming_rf": m.hamming_rf,
+        "gce": m.gce,
+        "lce": m.lce,
+        "cut_discrepancy": m.cut_discrepancy,
+    })
+}
+
+/// The seven metric values in table order; Cut Discrepancy NaN when undefined.
+fn values(m: &Metrics) -> [f64; 7] {
+    [
+        m.rand_index_error,
+        m.hamming,
+        m.hamming_rm,
+        m.hamming_rf,
+        m.gce,
+        m.lce,
+        m.cut_discrepancy.unwrap_or(f64::NAN),
+    ]
+}
+
+/// Column titles of the metric tables (shared with `batch-report`).
+pub const METRIC_TITLES: [&str; 7] = ["1-RI", "Hamming", "Rm", "Rf", "GCE", "LCE", "CD"];
+
+/// One metric value in a table cell: four decimals, `-` when undefined.
+pub fn cell(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.4}")
+    } else {
+        "-".to_string()
+    }
+}
+
+fn human(
+    args: &EvalArgs,
+    mesh: &TriangleSoup,
+    pred_segments: usize,
+    rows: &[Row],
+    mean: &Metrics,
+) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: {} faces; prediction {} with {pred_segments} segments",
+        args.mesh.display(),
+        mesh.n_faces(),
+        args.pred.display()
+    );
+    let names: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            r.path.file_name().map_or_else(
+                || r.path.display().to_string(),
+                |n| n.to_string_lossy().into(),
+            )
+        })
+        .collect();
+    let width = names.iter().map(|n| n.len()).max().unwrap_or(0).max(5);
+    let _ = write!(out, "{:<width$} {:>5}", "truth", "segs");
+    for t in METRIC_TITLES {
+        let _ = write!(out, " {t:>8}");
+    }
+    out.push('\n');
+    for (name, r) in names.iter().zip(rows) {
+        let _ = write!(out, "{name:<width$} {:>5}", r.segments);
+        for x in values(&r.metrics) {
+            let _ = write!(out, " {:>8}", cell(x));
+        }
+        out.push('\n');
+    }
+    let _ = write!(out, "{:<width$} {:>5}", "mean", "");
+    for x in values(mean) {
+        let _ = write!(out, " {:>8}", cell(x));
+    }
+    out.push('\n');
+    out
 }
