@@ -238,6 +238,18 @@ fn batch_segments_a_psb_folder_resumes_shards_and_reports() {
     );
     assert_eq!(summary(&out).len(), 2);
     assert_eq!(std::fs::read(out.join("1.json")).unwrap(), before);
+    // Resuming with other settings would mix results: refused, naming the file.
+    let (code, _, err) = run(imseg()
+        .arg("batch")
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .args(["-k", "3"]));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("1.json") && err.contains("other settings"),
+        "{err}"
+    );
 
     // Shards partition the list, and their results equal the unsharded ones.
     let shard = |i: usize| {

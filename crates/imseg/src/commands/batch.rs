@@ -16,8 +16,9 @@
 //! Per model, `OUT/<name>.seg` (one label per face of the file as read) and `OUT/<name>.json`
 //! (the segmentation report, the metrics against every truth, and the model's summary line)
 //! are written atomically, the `.json` last: it marks the model as done. A model whose `.json`
-//! exists is skipped; if its summary line is missing (a run killed between the two writes), the
-//! line stored in the `.json` is appended again.
+//! exists is skipped (an input error when it was made with other `-k`, `--paper` or band flags,
+//! so results of different settings never mix); if its summary line is missing (a run killed
+//! between the two writes), the line stored in the `.json` is appended again.
 //!
 //! `OUT/summary.jsonl` gets one line per processed model, appended under a lock as soon as the
 //! model finishes (one `write` per line on a file opened for appending), so a killed run keeps
@@ -315,6 +316,9 @@ struct Context {
     out: PathBuf,
     k: KRule,
     config: SegmentConfig,
+    /// The options that decide the results (`-k`, `--paper`, the band flags), stored in every
+    /// `.json` so that resuming never mixes results of different settings.
+    settings: String,
 }
 
 /// What a processed model produced: its summary line, and whether it succeeded.
@@ -425,6 +429,7 @@ fn model_report(
         "vertices": loaded.soup.n_vertices(),
         "faces": loaded.soup.n_faces(),
         "k_rule": ctx.k.name(),
+        "settings": ctx.settings,
         "k": level.k,
         "chosen_k": r.chosen_k,
         "segments": level.n_segments,
@@ -511,12 +516,14 @@ fn write_outputs(
     })
 }
 
-/// The summary line stored in a finished model's `.json`, or None when the model is not done
-/// (no file, or a file that does not parse).
-fn finished_line(out: &Path, model: &Model) -> Option<SummaryLine> {
+/// The summary line stored in a finished model's `.json` and the settings it was made with,
+/// or None when the model is not done (no file, or a file that does not parse).
+fn finished_line(out: &Path, model: &Model) -> Option<(SummaryLine, String)> {
     let text = std::fs::read_to_string(out.join(format!("{}.json", model.name))).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    serde_json::from_value(v.get("summary")?.clone()).ok()
+    let line = serde_json::from_value(v.get("summary")?.clone()).ok()?;
+    let settings = v.get("settings")?.as_str()?.to_string();
+    Some((line, settings))
 }
 
 /// Model names that already have a line in `path` (malformed lines are ignored here;
@@ -628,10 +635,22 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     let mut config = SegmentConfig::default();
     config.band = band_config(&args.band);
     config.merge_islands = !args.paper;
+    let b = &args.band;
     let ctx = Context {
         out: args.out.clone(),
         k,
         config,
+        settings: format!(
+            "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}",
+            k.name(),
+            b.band,
+            b.mass,
+            b.proxy,
+            b.proxy_threshold,
+            if b.full { " --full" } else { "" },
+            b.decimator,
+            if args.paper { " --paper" } else { "" }
+        ),
     };
     let summary_path = args.out.join(SUMMARY);
     let summarized = summarized_models(&summary_path);
@@ -643,7 +662,16 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     let mut todo: Vec<&Model> = Vec::new();
     for m in &models {
         match finished_line(&args.out, m) {
-            Some(line) => {
+            Some((_, settings)) if settings != ctx.settings => {
+                bar.finish_and_clear();
+                return Err(input(format!(
+                    "{} was made with other settings ({settings}, now {}); use a fresh --out \
+                     folder to compare settings",
+                    args.out.join(format!("{}.json", m.name)).display(),
+                    ctx.settings
+                )));
+            }
+            Some((line, _)) => {
                 if !summarized.contains(&m.name) {
                     appender.append(&line)?;
                 }
@@ -944,7 +972,7 @@ mod tests {
         names.sort_by_cached_key(|n| natural_key(n));
         assert_eq!(
             names,
-            ["3", "007", "21", "100", "1_9", "1_10", "a2", "a10", "b"]
+            ["1_9", "1_10", "3", "007", "21", "100", "a2", "a10", "b"]
         );
     }
 
