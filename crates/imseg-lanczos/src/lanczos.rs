@@ -108,15 +108,7 @@ pub fn lanczos(
     let m = MassOp::new(mass, n)?;
     let sizes = Sizes::new(n, nev, config);
     if sizes.is_none() {
-        let mut pairs = crate::dense::dense_pairs(&lc, &m, nev)?;
-        pairs.stats.residual_floor = rounding_floor(&lc, &m);
-        pairs.n_converged = count_accepted(
-            &pairs.residuals,
-            &pairs.eigenvalues,
-            config.tol,
-            pairs.stats.residual_floor,
-        );
-        return Ok(pairs);
+        return dense_fallback(&lc, &m, nev, config);
     }
     let (fact, sigma) = match config.shift {
         Shift::Value(s) => {
@@ -173,17 +165,28 @@ pub fn lanczos_with_factorization(
     }
     let m = MassOp::new(mass, n)?;
     if Sizes::new(n, nev, config).is_none() {
-        let mut pairs = crate::dense::dense_pairs(&lc, &m, nev)?;
-        pairs.stats.residual_floor = rounding_floor(&lc, &m);
-        pairs.n_converged = count_accepted(
-            &pairs.residuals,
-            &pairs.eigenvalues,
-            config.tol,
-            pairs.stats.residual_floor,
-        );
-        return Ok(pairs);
+        return dense_fallback(&lc, &m, nev, config);
     }
     run(&lc, &m, factorization, nev, config)
+}
+
+/// Problems too small for the Krylov basis: the dense solve, with convergence counted as the
+/// iterative path counts it.
+fn dense_fallback(
+    lc: &Csr<'_>,
+    m: &MassOp<'_>,
+    nev: usize,
+    config: &LanczosConfig,
+) -> Result<Eigenpairs, EigenError> {
+    let mut pairs = crate::dense::dense_pairs(lc, m, nev)?;
+    pairs.stats.residual_floor = rounding_floor(lc, m);
+    pairs.n_converged = count_accepted(
+        &pairs.residuals,
+        &pairs.eigenvalues,
+        config.tol,
+        pairs.stats.residual_floor,
+    );
+    Ok(pairs)
 }
 
 pub(crate) fn check_nev(nev: usize, n: usize) -> Result<(), EigenError> {
