@@ -1,0 +1,4 @@
+//! Fuzz target: see [`imseg_fuzz::read_seg`] for what is checked.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| imseg_fuzz::read_seg(data));
