@@ -787,3 +787,25 @@ fn a_fan_of_ten_thousand_triangles() {
     config.force_full = true;
     assert_band_finite_or_named(&soup, &config, "fan (full)");
 }
+
+// ---- known bugs (ignored until fixed; see the issue-7 report) ---------------------------
+
+/// Never lose data: a PLY that `write_ply` produces must read back, or the writer must refuse.
+/// Coordinates beyond the `f32` range (|x| > 3.4e38, finite in `f64`) are written as `inf`,
+/// which `read_ply` then rejects as non-finite.
+#[test]
+#[ignore = "bug: write_ply writes coordinates beyond the f32 range as inf; read_ply refuses the file"]
+fn ply_written_from_coordinates_beyond_f32_reads_back() {
+    use imseg_halfedge::io::{PlyOptions, write_ply};
+    let mut soup = generators::tetrahedron();
+    soup.positions[0][0] = 1e39;
+    let mut out = Vec::new();
+    match write_ply(&mut out, &soup, &PlyOptions::default()) {
+        Err(e) => assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput, "{e}"),
+        Ok(()) => {
+            if let Err(e) = read_ply(&out[..]) {
+                panic!("write_ply wrote a file read_ply refuses: {e}");
+            }
+        }
+    }
+}

@@ -519,6 +519,19 @@ fn gz_file_that_is_not_gzip() {
     );
 }
 
+#[test]
+fn truncated_gzip() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = dir.path().join("full.off.gz");
+    imseg_halfedge::io::write_path(&full, &generators::icosphere(2)).unwrap();
+    let bytes = std::fs::read(&full).unwrap();
+    let err = segment_fails("cut.off.gz", &bytes[..bytes.len() / 2], &[], &[]);
+    assert!(
+        err.contains("incomplete deflate stream") || err.contains("file ends after"),
+        "{err}"
+    );
+}
+
 // ---- numerical faults -------------------------------------------------------------------
 
 /// A grid of `n × n` cells, each split into four triangles around an extra vertex `eps` (of
