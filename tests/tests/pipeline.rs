@@ -49,7 +49,12 @@ fn dumbbell_is_split_at_its_neck() {
     // the two bulbs) is far below the next one, which lives on a single bulb (≈ 2 for a unit
     // sphere).
     let band = result.band.eigenvalues();
-    assert!(band[1] < 0.25 * band[2], "λ₁ = {}, λ₂ = {}", band[1], band[2]);
+    assert!(
+        band[1] < 0.25 * band[2],
+        "λ₁ = {}, λ₂ = {}",
+        band[1],
+        band[2]
+    );
 }
 
 #[test]
