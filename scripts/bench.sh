@@ -57,24 +57,30 @@ fi
 if want cli; then
     cargo build -j 2 --release -p imseg 2>"$OUT/build-imseg.stderr" || { cat "$OUT/build-imseg.stderr"; exit 1; }
     echo; echo "## imseg segment MESH -k 10 --json, end to end (binary PLY written by the pipeline bench)"
-    echo "| mesh | #V | run | process wall s | pipeline s (total_seconds) | peak RSS MiB | load avg |"
-    echo "|---|---:|---:|---:|---:|---:|---|"
+    echo "| mesh | #V | run | process wall s | process cpu s | pipeline s (total_seconds) | peak RSS MiB | load avg |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---|"
     for c in igea-x4 armadillo-x64; do
         f="$OUT/meshes/$c.ply"
         if [ ! -f "$f" ]; then echo "skipping $c: $f absent (run the pipeline part first)"; continue; fi
-        for r in 1 2 3; do
+        # Three runs when one takes under 10 s, else one.
+        r=0; runs=3
+        while [ $r -lt $runs ]; do
+            r=$((r + 1))
             /usr/bin/time -v "$TARGET/release/imseg" segment "$f" -k 10 --json >"$OUT/cli-$c.json" 2>"$OUT/cli-$c.time"
             rss=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$OUT/cli-$c.time")
             wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$OUT/cli-$c.time")
-            python3 - "$OUT/cli-$c.json" "$c" "$r" "$wall" "$rss" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'EOF'
+            cpu=$(awk -F': ' '/(User|System) time \(seconds\)/ {s += $2} END {print s}' "$OUT/cli-$c.time")
+            python3 - "$OUT/cli-$c.json" "$c" "$r" "$wall" "$rss" "$(cut -d' ' -f1-3 /proc/loadavg)" "$cpu" <<'EOF'
 import json, sys
 r = json.load(open(sys.argv[1]))
 m, s = sys.argv[4].split(":")[-2:]
 wall = float(m) * 60 + float(s)
-print("| %s | %d | %s | %.2f | %.3f | %d | %s |" % (sys.argv[2], r["vertices"], sys.argv[3], wall,
-      r["total_seconds"], int(sys.argv[5]) // 1024, sys.argv[6]))
+print("| %s | %d | %s | %.2f | %.2f | %.3f | %d | %s |" % (sys.argv[2], r["vertices"], sys.argv[3], wall,
+      float(sys.argv[7]), r["total_seconds"], int(sys.argv[5]) // 1024, sys.argv[6]))
 print("|   stages: " + ", ".join("%s %.3f" % (t["stage"], t["seconds"]) for t in r["timings"]) + " |")
 EOF
+            secs=$(awk -F': ' '/Elapsed \(wall clock\)/ {n = split($2, a, ":"); s = 0; for (i = 1; i <= n; i++) s = s * 60 + a[i]; print int(s)}' "$OUT/cli-$c.time")
+            [ $r -eq 1 ] && [ "$secs" -ge 10 ] && runs=1
         done
     done
 fi

@@ -27,7 +27,7 @@ PEER = os.path.normpath(os.path.join(ROOT, "..", "shared", "peers", "pyseg.py"))
 
 
 def run_rss(cmd, env=None):
-    """Runs cmd with output to files; returns (wall s, peak RSS MiB, stdout bytes)."""
+    """Runs cmd with output to files; returns (wall s, cpu s, peak RSS MiB, stdout bytes)."""
     with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
         t = time.perf_counter()
         p = subprocess.Popen(cmd, stdout=fo, stderr=fe, env=env)
@@ -39,7 +39,7 @@ def run_rss(cmd, env=None):
         out, err = fo.read(), fe.read()
     if p.returncode != 0:
         raise RuntimeError("%s failed (%d): %s" % (" ".join(cmd), p.returncode, err.decode()[-2000:]))
-    return wall, ru.ru_maxrss / 1024.0, out
+    return wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, out
 
 
 def loadavg():
@@ -61,33 +61,36 @@ def main():
     print("imseg: %s; peer: %s with %s (OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1); load average at start %s"
           % (args.imseg, args.peer, args.python, loadavg()))
     print()
-    print("| mesh | #V | runs | imseg process s | imseg pipeline s | imseg peak MiB | peer process s | peer pipeline s | peer eigsh s (band / vectors) | peer solver | peer peak MiB | process ratio | pipeline ratio | load avg |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|")
+    print("| mesh | #V | runs | imseg process s (cpu) | imseg pipeline s | imseg peak MiB | peer process s (cpu) | peer imports s | peer pipeline s | peer eigsh s (band / vectors) | peer solver | peer peak MiB | process ratio (cpu) | pipeline ratio | load avg |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|")
     with tempfile.TemporaryDirectory() as tmp:
         tjson = os.path.join(tmp, "t.json")
         for mesh in args.meshes:
             if not os.path.exists(mesh):
                 print("skipping %s: absent" % mesh, file=sys.stderr)
                 continue
-            im_wall, im_pipe, im_rss = [], [], []
-            py_wall, py_pipe, py_rss, py_eig = [], [], [], []
+            im_wall, im_pipe, im_rss, im_cpu, py_cpu = [], [], [], [], []
+            py_wall, py_pipe, py_rss, py_eig, py_imp = [], [], [], [], []
             nv, solver = None, None
             reps = args.reps
             i = 0
             while i < reps:
-                w, rss, out = run_rss([args.imseg, "segment", mesh, "-k", args.k, "--json"], env=env)
+                w, c, rss, out = run_rss([args.imseg, "segment", mesh, "-k", args.k, "--json"], env=env)
                 r = json.loads(out)
                 im_wall.append(w)
+                im_cpu.append(c)
                 im_rss.append(rss)
                 im_pipe.append(float(r["total_seconds"]))
                 nv = r.get("vertices", nv)
-                w, rss, _ = run_rss([args.python, args.peer, mesh, "--k", args.k, "--proxy", "2000",
+                w, c, rss, _ = run_rss([args.python, args.peer, mesh, "--k", args.k, "--proxy", "2000",
                                      "--json", tjson, "--quiet"], env=env)
                 with open(tjson) as fh:
                     p = json.load(fh)
                 py_wall.append(w)
+                py_cpu.append(c)
                 py_rss.append(rss)
                 py_pipe.append(float(p["total_s"]))
+                py_imp.append(float(p.get("import_s", float("nan"))))
                 ts = p["timings_s"]
                 py_eig.append((ts.get("band_eigsh", 0.0), ts.get("vectors_eigsh", 0.0)))
                 solver = p.get("solver")
@@ -98,10 +101,11 @@ def main():
             eig_band = med(e[0] for e in py_eig)
             eig_vec = med(e[1] for e in py_eig)
             nv_s = nv if isinstance(nv, int) else (nv.get("count") if isinstance(nv, dict) else nv)
-            print("| %s | %s | %d | %.3f | %.3f | %.0f | %.3f | %.3f | %.3f / %.3f | %s | %.0f | %.1fx | %.1fx | %s |" % (
-                os.path.basename(mesh), nv_s, reps, med(im_wall), med(im_pipe), max(im_rss),
-                med(py_wall), med(py_pipe), eig_band, eig_vec, solver, max(py_rss),
-                med(py_wall) / med(im_wall), med(py_pipe) / med(im_pipe), loadavg()), flush=True)
+            print("| %s | %s | %d | %.3f (%.2f) | %.3f | %.0f | %.3f (%.2f) | %.3f | %.3f | %.3f / %.3f | %s | %.0f | %.1fx (%.1fx) | %.1fx | %s |" % (
+                os.path.basename(mesh), nv_s, reps, med(im_wall), med(im_cpu), med(im_pipe), max(im_rss),
+                med(py_wall), med(py_cpu), med(py_imp), med(py_pipe), eig_band, eig_vec, solver, max(py_rss),
+                med(py_wall) / med(im_wall), med(py_cpu) / med(im_cpu), med(py_pipe) / med(im_pipe),
+                loadavg()), flush=True)
 
 
 if __name__ == "__main__":

@@ -6,8 +6,8 @@
 //!
 //! Run: `cargo bench -p imseg-segment --bench pipeline -- [CASE…] [--write DIR]`, cases
 //! `psb1` (PSB 1, 4706 vertices), `koala` (49,999), `igea` (134,345), `igea-x4` (one Loop
-//! subdivision of Igea, 537,370), `armadillo-x64` (three Loop subdivisions of the odedstein
-//! armadillo, 933,088), `spmv` (the reordering study on `armadillo-x64`); no case = all.
+//! subdivision of Igea, 537,374), `armadillo-x64` (three Loop subdivisions of the odedstein
+//! armadillo, 933,442), `spmv` (the reordering study on `armadillo-x64`); no case = all.
 //! `scripts/bench.sh` runs each case in its own process under `/usr/bin/time -v`, so the peak
 //! memory of one case does not hide another's. `--write DIR` also writes each mesh as binary
 //! PLY (`DIR/CASE.ply`) for the command-line and Python-peer comparison.
