@@ -32,6 +32,9 @@ pub struct RefineConfig {
     /// Extra vectors beyond the `k` wanted ones; `None` = `max(4, k/2)`. More guard vectors
     /// make the convergence rate `λ_k / λ_{p+1}` better at a higher cost per iteration.
     pub guard: Option<usize>,
+    /// Use the accelerated (LOBPCG-style) search space of `imseg_lanczos::subspace_iteration`:
+    /// fewer iterations, each about three times wider.
+    pub accelerate: bool,
 }
 
 impl Default for RefineConfig {
@@ -40,6 +43,7 @@ impl Default for RefineConfig {
             tol: 1e-6,
             max_iterations: 50,
             guard: None,
+            accelerate: true,
         }
     }
 }
@@ -134,6 +138,7 @@ pub fn refine(
     let t = Instant::now();
     let mut sc = SubspaceConfig::default();
     sc.tol = config.tol;
+    sc.accelerate = config.accelerate;
     sc.max_iterations = config.max_iterations;
     let result = subspace_iteration(l.view(), &mass_op, &factor, &x0, k, &sc);
     timings.push("refine", t);

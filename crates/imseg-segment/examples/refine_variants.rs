@@ -1,0 +1,45 @@
+//! Times the full-resolution refinement under several guard/acceleration settings.
+//! Run: `cargo run --release -p imseg-segment --example refine_variants -- MESH [SUBDIVISIONS]`
+#![allow(clippy::print_stdout)]
+
+use imseg_halfedge::generators::{Subdivision, subdivide};
+use imseg_halfedge::{CleanConfig, clean, io};
+use imseg_segment::{KChoice, SegmentConfig, segment};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let Some(path) = args.next() else {
+        println!("usage: refine_variants MESH [SUBDIVISIONS]");
+        return;
+    };
+    let levels: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let mut soup = io::read_path(path.as_ref()).expect("mesh reads");
+    for _ in 0..levels {
+        soup = subdivide(&soup, Subdivision::Loop);
+    }
+    let mesh = clean(&soup, &CleanConfig::default()).expect("clean").soup;
+    println!("{} vertices", mesh.positions.len());
+    for (guard, accelerate) in [
+        (None, true),
+        (None, false),
+        (Some(10), false),
+        (Some(10), true),
+        (Some(20), false),
+    ] {
+        let mut config = SegmentConfig::default();
+        config.k = KChoice::Fixed(10);
+        config.refine.guard = guard;
+        config.refine.accelerate = accelerate;
+        let t = std::time::Instant::now();
+        let r = segment(&mesh.positions, &mesh.triangles, &config).expect("segments");
+        let f = r.refinement.as_ref().expect("proxy path");
+        println!(
+            "guard {guard:?} accelerate {accelerate}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, fell back {}",
+            t.elapsed().as_secs_f64(),
+            r.timings.get("factorize"),
+            r.timings.get("refine"),
+            f.iterations,
+            f.fell_back_to_lanczos
+        );
+    }
+}
