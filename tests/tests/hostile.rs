@@ -788,13 +788,12 @@ fn a_fan_of_ten_thousand_triangles() {
     assert_band_finite_or_named(&soup, &config, "fan (full)");
 }
 
-// ---- known bugs (ignored until fixed; see the issue-7 report) ---------------------------
+// ---- regressions of bugs found by the hostile suite ---------------------------------------
 
 /// Never lose data: a PLY that `write_ply` produces must read back, or the writer must refuse.
-/// Coordinates beyond the `f32` range (|x| > 3.4e38, finite in `f64`) are written as `inf`,
-/// which `read_ply` then rejects as non-finite.
+/// Coordinates beyond the `f32` range (|x| > 3.4e38, finite in `f64`) used to be written as
+/// `inf`, which `read_ply` then rejects as non-finite; the writer now refuses them.
 #[test]
-#[ignore = "bug: write_ply writes coordinates beyond the f32 range as inf; read_ply refuses the file"]
 fn ply_written_from_coordinates_beyond_f32_reads_back() {
     use imseg_halfedge::io::{PlyOptions, write_ply};
     let mut soup = generators::tetrahedron();

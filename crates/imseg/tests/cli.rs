@@ -174,3 +174,10 @@ fn the_default_run_writes_into_a_fresh_folder() {
     assert_eq!(code, 0, "{err}");
     assert!(dir.path().join("imseg-out-cat-2/cat.seg").is_file());
 }
+
+#[test]
+fn a_proxy_too_small_for_the_band_is_refused() {
+    let (code, _, err) = run(imseg().args(["spectrum", "--proxy", "3"]).arg(cat()));
+    assert_eq!(code, 2);
+    assert!(err.contains("--proxy 3") && err.contains("band"), "{err}");
+}

@@ -80,6 +80,18 @@ impl<'a> PlyOptions<'a> {
                 format!("face_labels[{f}] does not fit the PLY int property"),
             ));
         }
+        // Positions are written as f32 (what MeshLab and Blender read); a finite f64 beyond the
+        // f32 range would become inf and the file could not be read back, so refuse it here.
+        if let Some(v) = soup
+            .positions
+            .iter()
+            .position(|p| p.iter().any(|&c| !(c as f32).is_finite()))
+        {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("vertex {v} has a coordinate outside the f32 range of binary PLY"),
+            ));
+        }
         Ok(())
     }
 }

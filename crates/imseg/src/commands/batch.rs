@@ -633,7 +633,7 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     std::fs::create_dir_all(&args.out)
         .input_err(format!("cannot create folder {}", args.out.display()))?;
     let mut config = SegmentConfig::default();
-    config.band = band_config(&args.band);
+    config.band = band_config(&args.band)?;
     config.merge_islands = !args.paper;
     let b = &args.band;
     let ctx = Context {

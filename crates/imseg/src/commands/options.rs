@@ -6,6 +6,7 @@ use imseg_segment::BandConfig;
 use imseg_segment::band::Operator;
 
 use crate::cli::{BandOptions, DecimatorArg, MassArg, OperatorArg};
+use crate::failure::{CmdResult, input};
 
 /// The mass kind a flag names.
 pub fn mass(m: MassArg) -> MassKind {
@@ -32,8 +33,21 @@ pub fn operator(o: OperatorArg) -> Operator {
     }
 }
 
-/// The band configuration of the shared band flags.
-pub fn band_config(b: &BandOptions) -> BandConfig {
+/// The band configuration of the shared band flags, checked: the band holds at least one
+/// eigenvalue and the proxy can hold the band (a proxy smaller than the band would silently
+/// shorten it).
+pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
+    if b.band == 0 {
+        return Err(input("--band must be at least 1"));
+    }
+    if b.proxy < b.band.max(4) {
+        return Err(input(format!(
+            "--proxy {} cannot hold a band of {} eigenvalues (use at least {})",
+            b.proxy,
+            b.band,
+            b.band.max(4)
+        )));
+    }
     let mut c = BandConfig::default();
     c.n_eigen = b.band;
     c.mass = mass(b.mass);
@@ -41,5 +55,5 @@ pub fn band_config(b: &BandOptions) -> BandConfig {
     c.proxy_threshold = b.proxy_threshold;
     c.force_full = b.full;
     c.decimator = decimator(b.decimator);
-    c
+    Ok(c)
 }

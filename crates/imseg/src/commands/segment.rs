@@ -199,7 +199,7 @@ fn stem(path: &Path) -> String {
 
 fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
     let mut c = SegmentConfig::default();
-    c.band = band_config(&args.band);
+    c.band = band_config(&args.band)?;
     c.k = match args.k.as_str() {
         "auto" => KChoice::Auto,
         s => match s.parse::<usize>() {

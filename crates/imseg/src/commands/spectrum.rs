@@ -25,7 +25,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
         return Err(input("--band must be at least 1"));
     }
     let loaded = load(&args.mesh, &args.clean)?;
-    let mut config = band_config(&args.band);
+    let mut config = band_config(&args.band)?;
     config.operator = operator(args.operator);
     let n = loaded.soup.n_vertices();
     let message = if config.uses_proxy(n) {
