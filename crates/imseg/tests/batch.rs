@@ -2,35 +2,12 @@
 //! segmentation against itself, label-count errors, a PSB-like folder segmented with
 //! `-k from-gt`, resuming, sharding, merging the shards and recording failures.
 
+mod common;
+
+use common::{cat, imseg, json, run};
+
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn imseg() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imseg"))
-}
-
-fn cat() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/cat.obj")
-}
-
-fn run(cmd: &mut Command) -> (i32, String, String) {
-    let Output {
-        status,
-        stdout,
-        stderr,
-    } = cmd.output().expect("imseg runs");
-    (
-        status.code().expect("exited, not killed"),
-        String::from_utf8_lossy(&stdout).into_owned(),
-        String::from_utf8_lossy(&stderr).into_owned(),
-    )
-}
-
-fn json(stdout: &str) -> serde_json::Value {
-    serde_json::from_str(stdout.trim())
-        .unwrap_or_else(|e| panic!("stdout is one JSON object ({e}): {stdout}"))
-}
+use std::path::Path;
 
 fn summary(dir: &Path) -> Vec<serde_json::Value> {
     std::fs::read_to_string(dir.join("summary.jsonl"))

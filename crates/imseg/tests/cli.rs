@@ -2,34 +2,9 @@
 //! that appear only on success and never over the input, byte-identical results across thread
 //! counts.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn imseg() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imseg"))
-}
-
-fn cat() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/cat.obj")
-}
-
-fn run(cmd: &mut Command) -> (i32, String, String) {
-    let Output {
-        status,
-        stdout,
-        stderr,
-    } = cmd.output().expect("imseg runs");
-    (
-        status.code().expect("exited, not killed"),
-        String::from_utf8_lossy(&stdout).into_owned(),
-        String::from_utf8_lossy(&stderr).into_owned(),
-    )
-}
-
-fn json(stdout: &str) -> serde_json::Value {
-    serde_json::from_str(stdout.trim())
-        .unwrap_or_else(|e| panic!("stdout is one JSON object ({e}): {stdout}"))
-}
+use common::{cat, imseg, json, run};
 
 #[test]
 fn info_reports_the_bundled_cat() {

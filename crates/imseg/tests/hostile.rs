@@ -5,28 +5,14 @@
 //! `--reject-non-manifold` they are input errors naming the edge or vertex. The exact error
 //! kinds are asserted at the library level in `tests/tests/hostile.rs`.
 
+mod common;
+
+use common::{imseg, run};
+
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use imseg_halfedge::{TriangleSoup, generators};
-
-fn imseg() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imseg"))
-}
-
-fn run(cmd: &mut Command) -> (i32, String, String) {
-    let Output {
-        status,
-        stdout,
-        stderr,
-    } = cmd.output().expect("imseg runs");
-    (
-        status.code().expect("exited, not killed"),
-        String::from_utf8_lossy(&stdout).into_owned(),
-        String::from_utf8_lossy(&stderr).into_owned(),
-    )
-}
 
 /// Exact OFF text of a soup (shortest round-trip decimals).
 fn off(soup: &TriangleSoup) -> String {
