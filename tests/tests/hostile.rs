@@ -686,30 +686,6 @@ fn proxy_larger_than_the_mesh() {
 
 // ---- numerical faults -------------------------------------------------------------------
 
-/// A grid of `n × n` cells, each split into four triangles around an extra vertex placed
-/// `eps` (relative to the cell) above the midpoint of the cell's bottom edge: every cell has
-/// one sliver whose angle at the extra vertex is nearly 180°.
-pub fn sliver_grid(n: usize, eps: f64) -> TriangleSoup {
-    let h = 1.0 / n as f64;
-    let mut positions = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            positions.push([i as f64 * h, j as f64 * h, 0.0]);
-        }
-    }
-    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
-    let mut triangles = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            let m = positions.len() as u32;
-            positions.push([(i as f64 + 0.5) * h, (j as f64 + eps) * h, 0.0]);
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            triangles.extend([[a, b, m], [b, c, m], [c, d, m], [d, a, m]]);
-        }
-    }
-    TriangleSoup::new(positions, triangles)
-}
-
 /// A cone: one apex with `n` triangles to a circle of `n` rim vertices.
 pub fn fan(n: usize) -> TriangleSoup {
     let mut positions = vec![[0.0, 0.0, 0.5]];
@@ -767,7 +743,7 @@ fn assert_band_finite_or_named(soup: &TriangleSoup, config: &BandConfig, what: &
 
 #[test]
 fn a_mesh_full_of_slivers() {
-    let soup = sliver_grid(16, 1e-7);
+    let soup = generators::sliver_grid(16, 1e-7);
     let c = clean(&soup, &CleanConfig::default()).unwrap();
     // The slivers are above the area tolerance: cleaning keeps them.
     assert_eq!(c.report.zero_area_faces, 0);

@@ -531,25 +531,8 @@ mod tests {
 
     /// Octahedron: 6 vertices, 8 faces, closed genus 0.
     fn octahedron() -> (Vec<[u32; 3]>, Vec<[f64; 3]>) {
-        let p = vec![
-            [1.0, 0.0, 0.0],
-            [-1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, -1.0, 0.0],
-            [0.0, 0.0, 1.0],
-            [0.0, 0.0, -1.0],
-        ];
-        let t = vec![
-            [0, 2, 4],
-            [2, 1, 4],
-            [1, 3, 4],
-            [3, 0, 4],
-            [2, 0, 5],
-            [1, 2, 5],
-            [3, 1, 5],
-            [0, 3, 5],
-        ];
-        (t, p)
+        let o = imseg_halfedge::generators::octahedron();
+        (o.triangles, o.positions)
     }
 
     #[test]

@@ -180,6 +180,58 @@ pub fn tetrahedron() -> TriangleSoup {
     )
 }
 
+/// The regular octahedron with vertices `±e_i` (6 vertices, 12 edges, 8 faces), outward
+/// oriented.
+#[must_use]
+pub fn octahedron() -> TriangleSoup {
+    TriangleSoup::new(
+        vec![
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+        ],
+        vec![
+            [0, 2, 4],
+            [2, 1, 4],
+            [1, 3, 4],
+            [3, 0, 4],
+            [2, 0, 5],
+            [1, 2, 5],
+            [3, 1, 5],
+            [0, 3, 5],
+        ],
+    )
+}
+
+/// A numerical stress test: the unit square as `n × n` cells, each split into four triangles
+/// around an extra vertex placed `eps` (relative to the cell size) above the midpoint of the
+/// cell's bottom edge, so every cell has one sliver whose angle at the extra vertex is nearly
+/// 180°. `(n + 1)² + n²` vertices, `4n²` triangles, flat in `z = 0`.
+#[must_use]
+pub fn sliver_grid(n: usize, eps: f64) -> TriangleSoup {
+    let h = 1.0 / n as f64;
+    let mut positions = Vec::with_capacity((n + 1) * (n + 1) + n * n);
+    for j in 0..=n {
+        for i in 0..=n {
+            positions.push([i as f64 * h, j as f64 * h, 0.0]);
+        }
+    }
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    let mut triangles = Vec::with_capacity(4 * n * n);
+    for j in 0..n {
+        for i in 0..n {
+            let m = positions.len() as u32;
+            positions.push([(i as f64 + 0.5) * h, (j as f64 + eps) * h, 0.0]);
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            triangles.extend([[a, b, m], [b, c, m], [c, d, m], [d, a, m]]);
+        }
+    }
+    TriangleSoup::new(positions, triangles)
+}
+
 /// The unit cube `[0, 1]³`: 8 vertices (vertex `i + 2j + 4k` at `(i, j, k)`), 18 edges,
 /// 12 triangles (two per side).
 #[must_use]

@@ -520,29 +520,6 @@ fn truncated_gzip() {
 
 // ---- numerical faults -------------------------------------------------------------------
 
-/// A grid of `n × n` cells, each split into four triangles around an extra vertex `eps` (of
-/// the cell size) above the midpoint of the cell's bottom edge: one sliver per cell.
-fn sliver_grid(n: usize, eps: f64) -> TriangleSoup {
-    let h = 1.0 / n as f64;
-    let mut positions = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            positions.push([i as f64 * h, j as f64 * h, 0.0]);
-        }
-    }
-    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
-    let mut triangles = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            let m = positions.len() as u32;
-            positions.push([(i as f64 + 0.5) * h, (j as f64 + eps) * h, 0.0]);
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            triangles.extend([[a, b, m], [b, c, m], [c, d, m], [d, a, m]]);
-        }
-    }
-    TriangleSoup::new(positions, triangles)
-}
-
 /// A cone: an apex and `n` triangles to a circle of `n` rim vertices.
 fn fan(n: usize) -> TriangleSoup {
     let mut positions = vec![[0.0, 0.0, 0.5]];
@@ -590,7 +567,7 @@ fn spectrum_finite_or_named(name: &str, soup: &TriangleSoup) {
 
 #[test]
 fn a_mesh_full_of_slivers() {
-    spectrum_finite_or_named("slivers.off", &sliver_grid(16, 1e-7));
+    spectrum_finite_or_named("slivers.off", &generators::sliver_grid(16, 1e-7));
 }
 
 #[test]

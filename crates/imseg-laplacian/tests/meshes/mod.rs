@@ -30,31 +30,13 @@ pub fn torus(big: f64, small: f64, n_major: usize, n_minor: usize) -> Mesh {
     soup(generators::torus(big, small, n_major, n_minor))
 }
 
-fn soup(s: TriangleSoup) -> Mesh {
-    (s.positions, s.triangles)
-}
-
 /// Regular octahedron with vertices `±e_i`.
 pub fn octahedron() -> Mesh {
-    let p = vec![
-        [1.0, 0.0, 0.0],
-        [-1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.0, -1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [0.0, 0.0, -1.0],
-    ];
-    let t = vec![
-        [0, 2, 4],
-        [2, 1, 4],
-        [1, 3, 4],
-        [3, 0, 4],
-        [2, 0, 5],
-        [1, 2, 5],
-        [3, 1, 5],
-        [0, 3, 5],
-    ];
-    (p, t)
+    soup(generators::octahedron())
+}
+
+fn soup(s: TriangleSoup) -> Mesh {
+    (s.positions, s.triangles)
 }
 
 /// Moves every vertex by up to `amount` in each coordinate (deterministic pseudo-random).
