@@ -2,8 +2,9 @@
 //! band on the default 2000-vertex proxy and compares each rule's best candidate in [2, 20]
 //! with the segment counts of the human segmentations (their range and median).
 //!
-//! Run: `cargo run --release -p imseg-segment --example gap_study [PSB_DIR]`
-//! (default `../shared/data/psb_dev`).
+//! Run: `cargo run --release -p imseg-segment --example gap_study -- [PSB_DIR] [--full]`
+//! (default `../shared/data/psb_dev`; `--full` computes the bands at full resolution instead of
+//! on the proxy the pipeline uses).
 
 #![allow(clippy::print_stdout)]
 
@@ -14,9 +15,14 @@ use imseg_segment::gaps::{GapRule, rank_gaps};
 use imseg_segment::{BandConfig, compute_band};
 
 fn main() {
-    let dir = std::env::args()
-        .nth(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let full = args.iter().any(|a| a == "--full");
+    let dir = args
+        .iter()
+        .find(|a| *a != "--full")
         .map_or_else(|| PathBuf::from("../shared/data/psb_dev"), PathBuf::from);
+    let mut band_config = BandConfig::default();
+    band_config.force_full = full;
     let Ok(entries) = std::fs::read_dir(dir.join("off")) else {
         eprintln!("no PSB folder at {}: nothing to study", dir.display());
         return;
@@ -51,7 +57,7 @@ fn main() {
         let band = compute_band(
             &cleaned.soup.positions,
             &cleaned.soup.triangles,
-            &BandConfig::default(),
+            &band_config,
         )
         .expect("band converges");
         let mut row = format!("{id}\t{lo}-{median}-{hi}");
