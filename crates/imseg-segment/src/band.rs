@@ -7,7 +7,7 @@ use std::time::Instant;
 use imseg_decimate::{DecimateConfig, Decimation, Decimator, Target, decimate_triangles};
 use imseg_lanczos::{EigenError, Eigenpairs, LanczosConfig, Mass, lanczos};
 use imseg_laplacian::{
-    MassKind, combinatorial_laplacian, cotan_laplacian, mass_matrix, paper_operator,
+    LaplacianConfig, MassKind, combinatorial_laplacian, operators, paper_operator,
 };
 
 use crate::pipeline_error::PipelineError;
@@ -189,8 +189,15 @@ fn solve_band(
         };
     let pairs = match config.operator {
         Operator::Generalized => {
-            let l = cotan_laplacian(positions, triangles).map_err(lap)?;
-            let m = mass_matrix(positions, triangles, config.mass).map_err(lap)?;
+            // One pass over the triangles gives both, on the same mollified geometry.
+            let ops = operators(
+                positions,
+                triangles,
+                config.mass,
+                &LaplacianConfig::default(),
+            )
+            .map_err(lap)?;
+            let (l, m) = (ops.stiffness, ops.mass);
             timings.push("laplacian", t);
             let t = Instant::now();
             let pairs = solve(&l, Mass::Diagonal(&m))?;
@@ -198,8 +205,15 @@ fn solve_band(
             pairs
         }
         Operator::Paper => {
-            let l = cotan_laplacian(positions, triangles).map_err(lap)?;
-            let m = mass_matrix(positions, triangles, config.mass).map_err(lap)?;
+            // One pass over the triangles gives both, on the same mollified geometry.
+            let ops = operators(
+                positions,
+                triangles,
+                config.mass,
+                &LaplacianConfig::default(),
+            )
+            .map_err(lap)?;
+            let (l, m) = (ops.stiffness, ops.mass);
             let s = paper_operator(&l, &m);
             timings.push("laplacian", t);
             let t = Instant::now();

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use imseg_lanczos::{Block, Eigenpairs};
-use imseg_laplacian::{cotan_laplacian, mass_matrix};
+use imseg_laplacian::{LaplacianConfig, operators};
 use serde::Serialize;
 
 use crate::band::{Band, BandConfig, Operator, compute_band};
@@ -293,8 +293,14 @@ fn full_resolution_pairs(
         mesh: "full",
         source,
     };
-    let l = cotan_laplacian(positions, triangles).map_err(lap)?;
-    let m = mass_matrix(positions, triangles, config.band.mass).map_err(lap)?;
+    let ops = operators(
+        positions,
+        triangles,
+        config.band.mass,
+        &LaplacianConfig::default(),
+    )
+    .map_err(lap)?;
+    let (l, m) = (ops.stiffness, ops.mass);
     timings.push("laplacian_full", t);
     let refined = refine(
         &l,
