@@ -43,6 +43,7 @@ mod block;
 pub mod dense;
 mod error;
 pub mod factor;
+mod kernels;
 mod lanczos;
 mod linalg;
 mod residual;

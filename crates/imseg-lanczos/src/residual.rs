@@ -1,5 +1,6 @@
 //! Public checks of eigenpairs: residuals and M-orthonormality.
 
+use crate::kernels::{apply_csr, copy, gram, residual_norms, rotate_in_place};
 use crate::linalg::{mass_mul, tn};
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{Block, EigenError};
@@ -110,35 +111,32 @@ pub(crate) fn finalize(
 ) -> (Vec<f64>, Block, Vec<f64>) {
     let n = l.n;
     let k = x.ncols();
-    let mut lx = Mat::<f64>::zeros(n, k);
-    for j in 0..k {
-        let xj = x
-            .col(j)
-            .try_as_col_major()
-            .expect("contiguous column")
-            .as_slice();
-        l.mul_vec(xj, lx.col_as_slice_mut(j));
-    }
-    let g = tn(x, lx.as_ref());
+    // L·x once (four columns per pass over L); the Ritz vectors' images are its rotation, so
+    // the residuals need no second product.
+    let mut lx = Block::zeros(n, k);
+    apply_csr(l, x, lx.mat_mut());
+    let g = gram(x, lx.mat());
     let (mut vals, s) = crate::linalg::sym_eig(g.as_ref());
     vals.truncate(keep);
-    let rotated = crate::linalg::nn(x, s.as_ref().subcols(0, keep));
-    let mut block = Block::from_mat(rotated.as_ref());
+    let w = s.as_ref().subcols(0, keep);
+    let mut block = Block::zeros(n, k);
+    copy(block.mat_mut(), x);
+    rotate_in_place(block.mat_mut(), w);
+    rotate_in_place(lx.mat_mut(), w);
+    let mut block = block.columns(0, keep);
+    let lx = lx.columns(0, keep);
+    let res = residual_norms(m, block.mat(), lx.mat(), &vals);
     for j in 0..keep {
         let c = block.col_mut(j);
-        let mut best = 0.0f64;
-        for &v in c.iter() {
-            if v.abs() > best.abs() {
-                best = v;
-            }
-        }
+        let best = c
+            .iter()
+            .fold(0.0f64, |b, &v| if v.abs() > b.abs() { v } else { b });
         if best < 0.0 {
             for v in c.iter_mut() {
                 *v = -*v;
             }
         }
     }
-    let res = residuals_mat(l, m, &vals, block.mat());
     (vals, block, res)
 }
 

@@ -5,6 +5,7 @@
 //! is the same arrays as its CSC form, which is what lets faer read them without copying.
 
 use crate::{Block, EigenError};
+use rayon::prelude::*;
 use sprs::CsMatView;
 use std::borrow::Cow;
 
@@ -65,52 +66,80 @@ impl<'a> Csr<'a> {
         Ok(csr)
     }
 
+    /// Validates every row, in parallel over fixed blocks of rows; the error reported is the one
+    /// of the first offending row, as a sequential scan would find it.
     fn check(&self, what: &str) -> Result<(), EigenError> {
-        let mut max_abs = 0.0f64;
-        for r in 0..self.n {
-            let row = self.row(r);
-            for (k, &c) in row.0.iter().enumerate() {
-                if c >= self.n {
-                    return Err(EigenError::InvalidInput(format!(
-                        "{what}: column index {c} out of range in row r{r}"
-                    )));
-                }
-                if k > 0 && row.0[k - 1] >= c {
-                    return Err(EigenError::InvalidInput(format!(
-                        "{what}: column indices of row r{r} are not strictly increasing"
-                    )));
-                }
-                if !row.1[k].is_finite() {
-                    return Err(EigenError::InvalidInput(format!(
-                        "{what}: entry (r{r}, c{c}) is not finite"
-                    )));
-                }
-                max_abs = max_abs.max(row.1[k].abs());
+        const ROWS: usize = 8192;
+        let blocks = self.n.div_ceil(ROWS);
+        let rows = |b: usize| b * ROWS..((b + 1) * ROWS).min(self.n);
+        let first_error = |results: Vec<Result<f64, EigenError>>| {
+            let mut max_abs = 0.0f64;
+            for r in results {
+                max_abs = max_abs.max(r?);
             }
-        }
+            Ok::<f64, EigenError>(max_abs)
+        };
+        let max_abs = first_error(
+            (0..blocks)
+                .into_par_iter()
+                .map(|b| {
+                    let mut max_abs = 0.0f64;
+                    for r in rows(b) {
+                        let row = self.row(r);
+                        for (k, &c) in row.0.iter().enumerate() {
+                            if c >= self.n {
+                                return Err(EigenError::InvalidInput(format!(
+                                    "{what}: column index {c} out of range in row r{r}"
+                                )));
+                            }
+                            if k > 0 && row.0[k - 1] >= c {
+                                return Err(EigenError::InvalidInput(format!(
+                                    "{what}: column indices of row r{r} are not strictly increasing"
+                                )));
+                            }
+                            if !row.1[k].is_finite() {
+                                return Err(EigenError::InvalidInput(format!(
+                                    "{what}: entry (r{r}, c{c}) is not finite"
+                                )));
+                            }
+                            max_abs = max_abs.max(row.1[k].abs());
+                        }
+                    }
+                    Ok(max_abs)
+                })
+                .collect(),
+        )?;
         let tol = 1e-12 * max_abs;
-        for r in 0..self.n {
-            let (cols, vals) = self.row(r);
-            for (&c, &v) in cols.iter().zip(vals) {
-                if c <= r {
-                    continue;
-                }
-                let (ccols, cvals) = self.row(c);
-                match ccols.binary_search(&r) {
-                    Ok(k) if (cvals[k] - v).abs() <= tol => {}
-                    Ok(_) => {
-                        return Err(EigenError::InvalidInput(format!(
-                            "{what} is not symmetric: entries (r{r}, c{c}) and (r{c}, c{r}) differ"
-                        )));
+        first_error(
+            (0..blocks)
+                .into_par_iter()
+                .map(|b| {
+                    for r in rows(b) {
+                        let (cols, vals) = self.row(r);
+                        for (&c, &v) in cols.iter().zip(vals) {
+                            if c <= r {
+                                continue;
+                            }
+                            let (ccols, cvals) = self.row(c);
+                            match ccols.binary_search(&r) {
+                                Ok(k) if (cvals[k] - v).abs() <= tol => {}
+                                Ok(_) => {
+                                    return Err(EigenError::InvalidInput(format!(
+                                        "{what} is not symmetric: entries (r{r}, c{c}) and (r{c}, c{r}) differ"
+                                    )));
+                                }
+                                Err(_) => {
+                                    return Err(EigenError::InvalidInput(format!(
+                                        "{what} must use full symmetric storage: (r{r}, c{c}) is stored but (r{c}, c{r}) is not"
+                                    )));
+                                }
+                            }
+                        }
                     }
-                    Err(_) => {
-                        return Err(EigenError::InvalidInput(format!(
-                            "{what} must use full symmetric storage: (r{r}, c{c}) is stored but (r{c}, c{r}) is not"
-                        )));
-                    }
-                }
-            }
-        }
+                    Ok(0.0)
+                })
+                .collect(),
+        )?;
         Ok(())
     }
 

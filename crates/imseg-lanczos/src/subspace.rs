@@ -3,24 +3,39 @@
 //! mesh and prolongated to the fine one are already close, so a few block solves with one
 //! factorization of the fine `L − σM` finish the job.
 //!
-//! Iteration: `Y ← (L − σM)⁻¹ M X_active`, M-orthonormalize `Y` against the locked vectors and
-//! itself, Rayleigh–Ritz with `L` on `Y`, lock the leading pairs whose residual meets the
-//! tolerance. Eigenvector `i` converges like `((λ_i − σ)/(λ_{p+1} − σ))^k` for a block of `p`
-//! vectors, which is why guard vectors (`p > nev`) pay off.
+//! Iteration: `Y ← (L − σM)⁻¹ M X_active`, M-orthogonalize `Y` against the locked vectors,
+//! Rayleigh–Ritz with `L` on `Y` (or on `[Y, X_active, X_previous]`, accelerated), lock the
+//! leading pairs whose residual meets the tolerance. Eigenvector `i` converges like
+//! `((λ_i − σ)/(λ_{p+1} − σ))^k` for a block of `p` vectors, which is why guard vectors
+//! (`p > nev`) pay off.
+//!
+//! Cost per step on #V rows: one block solve, one product `L·Y` of the new directions (four
+//! columns per pass over `L`), a few Gram matrices and small right-multiplications of the search
+//! space, all in buffers allocated once and chunk-parallel ([`crate::kernels`]). The images
+//! `L·X` of the Ritz vectors are carried through the Rayleigh–Ritz rotations (orthonormal, so
+//! they stay accurate) and give the residuals; the new directions get fresh products after
+//! their orthogonalization (carrying them through that subtraction would cancel to noise), and
+//! the final verdict on the wanted pairs is taken on fresh products too.
 //!
 //! References: H. Rutishauser, "Simultaneous iteration method for symmetric matrices", Numer.
 //! Math. 16 (1970); Y. Saad, *Numerical Methods for Large Eigenvalue Problems*, 2nd ed. (SIAM
 //! 2011), ch. 5 (subspace iteration, locking); K.-J. Bathe, E. L. Wilson, "Large eigenvalue
 //! problems in dynamic analysis", J. Eng. Mech. 98 (1972) — the generalized (`L`, `M`) form;
 //! A. V. Knyazev, "Toward the optimal preconditioned eigensolver: LOBPCG", SIAM J. Sci. Comput.
-//! 23 (2001) — the accelerated search space `[X, T X, X_previous]`.
+//! 23 (2001) — the accelerated search space `[X, T X, X_previous]`; A. Stathopoulos, K. Wu, "A
+//! block orthogonalization procedure with constant synchronization requirements", SIAM J. Sci.
+//! Comput. 23 (2002) — SVQB, the orthonormalization inside the Rayleigh–Ritz step.
 
 use crate::factor::Factorization;
-use crate::linalg::{col_m_norms, mass_mul, orth_against, orthonormalize_block, svqb_against};
-use crate::residual::{check_block, count_accepted, finalize, rounding_floor};
+use crate::kernels::{
+    apply_csr, apply_m, copy, gram, m_gram, m_norms, residual_norms, rotate_in_place, sub_mul,
+};
+use crate::linalg::{col_m_norms, orth_against, orthonormalize_block, random_vec, sym_eig};
+use crate::residual::{check_block, count_accepted, rounding_floor};
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{Block, EigenError, Eigenpairs, SolveStats};
-use faer::Mat;
+use faer::prelude::{Reborrow, ReborrowMut};
+use faer::{Mat, MatMut, MatRef};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sprs::CsMatView;
@@ -36,10 +51,11 @@ pub struct SubspaceConfig {
     pub max_iterations: usize,
     /// Seed of the random vectors that replace linearly dependent columns; default `0x5eed`.
     pub seed: u64,
-    /// Rayleigh–Ritz over `[X, (L − σM)⁻¹ M X, X_previous]` (3p vectors, the LOBPCG search space
-    /// with the shift-invert operator as preconditioner) instead of the new block alone. Same
-    /// number of solves per step, fewer steps; after the first step that fails to halve the
-    /// residual the iteration continues with plain steps. Default `true`.
+    /// Rayleigh–Ritz over `[(L − σM)⁻¹ M X, X, X_previous]` (up to 3p vectors, the LOBPCG search
+    /// space with the shift-invert operator as preconditioner) instead of the new block alone.
+    /// Same number of solves per step, fewer steps, Gram matrices up to nine times larger;
+    /// after the first step that fails to halve the residual the iteration continues with plain
+    /// steps. Default `true`.
     pub accelerate: bool,
 }
 
@@ -61,7 +77,8 @@ impl Default for SubspaceConfig {
 ///
 /// Returns the `nev` pairs ascending; `stats.iterations` counts block solves and
 /// `stats.residual_history[k]` is the largest residual among the wanted pairs after step `k`
-/// (entry 0: Rayleigh–Ritz of `x0` itself, so an exact start needs zero solves).
+/// (entry 0: Rayleigh–Ritz of `x0` itself, so an exact start needs zero solves). The returned
+/// residuals are recomputed from fresh products `L·x`.
 /// [`EigenError::NotConverged`] carries the partial result when `max_iterations` is reached.
 pub fn subspace_iteration(
     l: CsMatView<'_, f64>,
@@ -103,28 +120,52 @@ pub fn subspace_iteration(
     };
     let floor = stats.residual_floor;
 
-    // M-orthonormalize the start block and take its Ritz pairs.
-    let mut q = Mat::<f64>::zeros(n, p);
-    q.as_mut().copy_from(x0.mat());
-    let empty = Mat::<f64>::zeros(n, 0);
-    let norms0 = col_m_norms(&m, q.as_ref());
-    orthonormalize_block(&m, empty.as_ref(), &mut q, &norms0, &mut rng);
-    let (mut vals, mut x, mut res) = finalize(&l, &m, q.as_ref(), p);
+    // Buffers for the whole solve: Ritz vectors and their L-images, the search space and its
+    // L-images, and (accelerated) the previous iterate. `Block`s rather than `Mat::zeros`: a
+    // zeroed `Vec` comes from the allocator as untouched pages, so the gigabyte of buffers at
+    // 1M vertices is not written twice.
+    let width = if config.accelerate { 3 * p } else { p };
+    let mut x = Block::zeros(n, p);
+    let mut lx = Block::zeros(n, p);
+    let mut s = Block::zeros(n, width);
+    let mut ls = Block::zeros(n, width);
+    let mut prev = Block::zeros(if config.accelerate { n } else { 0 }, p);
+    let mut prev_cols = 0;
+
+    // M-orthonormalize the start block and take its Ritz pairs. SVQB drops dependent columns;
+    // then the Gram–Schmidt path refills them with random vectors.
+    copy(x.mat_mut(), x0.mat());
+    let norms0 = m_norms(&m, x.mat());
+    let floors: Vec<f64> = norms0.iter().map(|v| 1e-10 * v).collect();
+    let (rank, _) = svqb(&m, x.mat_mut(), None, &floors);
+    if rank < p {
+        let mut w = x0.mat().to_owned();
+        let empty = Mat::<f64>::zeros(n, 0);
+        orthonormalize_block(&m, empty.as_ref(), &mut w, &norms0, &mut rng);
+        copy(x.mat_mut(), w.as_ref());
+    }
+    apply_csr(&l, x.mat(), lx.mat_mut());
+    let mut vals = rayleigh_ritz_orthonormal(x.mat_mut(), lx.mat_mut(), p);
+    let mut res = residual_norms(&m, x.mat(), lx.mat(), &vals);
     stats.residual_history.push(max_wanted(&res, nev));
-    let mut prev: Option<Mat<f64>> = None;
-    let mut prev_locked = 0;
     // The enlarged search space holds nearly parallel directions; once the residual is down to
     // the accuracy of the solves (about ε·κ(L − σM)), it stops helping and its rounding can
     // stall the residual, so a step that fails to halve the residual switches to plain steps.
     let mut stalled = false;
 
     loop {
-        let locked = count_accepted(&res, &vals, config.tol, floor);
+        let mut locked = count_accepted(&res, &vals, config.tol, floor).min(p);
+        if locked >= nev || stats.iterations >= config.max_iterations {
+            // The carried L-images drift by rounding over the rotations: the verdict on the
+            // wanted pairs comes from fresh products.
+            refresh(&l, &m, &x, &mut lx, &vals, &mut res, nev);
+            locked = count_accepted(&res, &vals, config.tol, floor).min(p);
+        }
         if locked >= nev {
             break;
         }
         if stats.iterations >= config.max_iterations {
-            let partial = pack(&vals, &x, &res, nev, config.tol, stats);
+            let partial = pack(x.mat(), &vals, &res, nev, config.tol, stats);
             return Err(EigenError::NotConverged {
                 nev,
                 n_converged: partial.n_converged,
@@ -132,69 +173,131 @@ pub fn subspace_iteration(
                 partial: Box::new(partial),
             });
         }
-        if locked != prev_locked {
-            // Newly locked columns: the previous iterate no longer matches the active set.
-            prev = None;
-            prev_locked = locked;
-        }
-        // Inverse iteration on the active (unlocked) columns only.
-        let xl = x.mat();
-        let locked_part = xl.subcols(0, locked);
-        let mut y = mass_mul(&m, xl.subcols(locked, p - locked));
-        factorization.solve_mat_in_place(y.as_mut());
+        let active = p - locked;
+
+        // Inverse iteration on the active (unlocked) columns only: Y = A⁻¹ M X_active, placed
+        // after X_active in the search space when accelerating ([X_active, Y, X_previous]).
+        // The first step is plain: the prolongated start carries large high-frequency errors
+        // that a search space containing it would mix back into the Ritz vectors.
+        let accelerate = config.accelerate && !stalled && stats.iterations > 0;
+        let y0 = if accelerate { active } else { 0 };
+        apply_m(
+            &m,
+            x.mat().subcols(locked, active),
+            s.mat_mut().subcols_mut(y0, active),
+        );
+        factorization.solve_mat_in_place(s.mat_mut().subcols_mut(y0, active));
         stats.iterations += 1;
         stats.block_solves += 1;
-        stats.operator_applications += p - locked;
-        let active = p - locked;
-        let accelerate = config.accelerate && !stalled;
-        let search = if accelerate {
-            // [X_active, Y, X_previous]: the Ritz vectors over this space are at least as good
-            // as over Y alone, and the previous iterate adds CG-like momentum (Knyazev 2001).
-            // X_active is already M-orthonormal (and orthogonal to the locked vectors), so only
-            // the new part [Y, X_previous] is orthogonalized, as one block.
-            let extra = prev.as_ref().map_or(0, |b| b.ncols());
-            let mut rest = Mat::<f64>::zeros(n, active + extra);
-            rest.as_mut().subcols_mut(0, active).copy_from(y.as_ref());
-            if let Some(pb) = &prev {
-                rest.as_mut()
-                    .subcols_mut(active, extra)
-                    .copy_from(pb.as_ref());
+        stats.operator_applications += active;
+        let mut theta = if accelerate {
+            // The Ritz vectors over [X_active, Y, X_previous] are at least as good as over Y
+            // alone, and the previous iterate adds CG-like momentum (Knyazev 2001). It is kept
+            // across locking: its locked directions are removed by the orthogonalization.
+            copy(
+                s.mat_mut().subcols_mut(0, active),
+                x.mat().subcols(locked, active),
+            );
+            copy(
+                ls.mat_mut().subcols_mut(0, active),
+                lx.mat().subcols(locked, active),
+            );
+            let mut q = 2 * active;
+            if prev_cols > 0 {
+                copy(
+                    s.mat_mut().subcols_mut(q, prev_cols),
+                    prev.mat().subcols(0, prev_cols),
+                );
+                q += prev_cols;
             }
-            let against = xl.subcols(0, p);
-            let norms0 = col_m_norms(&m, rest.as_ref());
-            let rest = svqb_against(&m, against, rest, &norms0);
-            let mut s = Mat::<f64>::zeros(n, active + rest.ncols());
-            s.as_mut()
-                .subcols_mut(0, active)
-                .copy_from(xl.subcols(locked, active));
-            s.as_mut()
-                .subcols_mut(active, rest.ncols())
-                .copy_from(rest.as_ref());
-            s
+            copy(
+                prev.mat_mut().subcols_mut(0, active),
+                x.mat().subcols(locked, active),
+            );
+            prev_cols = active;
+            // [Y, X_previous] against all of X by Gram–Schmidt, then SVQB among themselves,
+            // twice. Near convergence the new directions are tiny remainders of nearly parallel
+            // vectors: removing the parallel part by Gram–Schmidt keeps them accurate, whereas an
+            // eigendecomposition of the raw Gram matrix would square their condition and drop
+            // them. For the same reason their L-images are computed afresh afterwards, not
+            // carried through the subtraction (which would cancel to noise).
+            let mut sr = s.mat_mut().subcols_mut(active, q - active);
+            let norms0 = m_norms(&m, sr.rb());
+            let mut rank = q - active;
+            for pass in 0..2 {
+                orth_against_block(&m, x.mat(), sr.rb_mut());
+                let floors: Vec<f64> = if pass == 0 {
+                    norms0.iter().map(|v| 1e-10 * v).collect()
+                } else {
+                    vec![0.0; rank]
+                };
+                // SVQB scales each remainder up by the inverse of its norm, and the rounding
+                // left along X with it: a second round is needed only when some remainder
+                // shrank below 1e-4 of its norm (orthogonality to X would degrade past 1e-12)
+                // or the Gram matrix was ill conditioned.
+                let shrunk = pass == 0
+                    && m_norms(&m, sr.rb())
+                        .iter()
+                        .zip(&norms0)
+                        .any(|(&now, &before)| now > 1e-10 * before && now < 1e-4 * before);
+                let (r, well_conditioned) = svqb(&m, sr.rb_mut(), None, &floors);
+                rank = r;
+                sr = sr.subcols_mut(0, rank);
+                if well_conditioned && !shrunk {
+                    break;
+                }
+            }
+            apply_csr(
+                &l,
+                s.mat().subcols(active, rank),
+                ls.mat_mut().subcols_mut(active, rank),
+            );
+            rayleigh_ritz_orthonormal(
+                s.mat_mut().subcols_mut(0, active + rank),
+                ls.mat_mut().subcols_mut(0, active + rank),
+                active,
+            )
         } else {
-            let norms0 = col_m_norms(&m, y.as_ref());
-            orth_against(&m, locked_part, y.as_mut());
-            orthonormalize_block(&m, locked_part, &mut y, &norms0, &mut rng);
-            y
+            let mut sy = s.mat_mut().subcols_mut(0, active);
+            orth_against_block(&m, x.mat().subcols(0, locked), sy.rb_mut());
+            apply_csr(&l, sy.rb(), ls.mat_mut().subcols_mut(0, active));
+            let (rank, _) = svqb(
+                &m,
+                sy.rb_mut(),
+                Some(ls.mat_mut().subcols_mut(0, active)),
+                &vec![0.0; active],
+            );
+            rayleigh_ritz_orthonormal(
+                s.mat_mut().subcols_mut(0, rank),
+                ls.mat_mut().subcols_mut(0, rank),
+                active,
+            )
         };
-        let (av, ax, ar) = finalize(&l, &m, search.as_ref(), active);
-        if accelerate {
-            prev = Some(xl.subcols(locked, active).to_owned());
+        let r = theta.len();
+        copy(x.mat_mut().subcols_mut(locked, r), s.mat().subcols(0, r));
+        copy(lx.mat_mut().subcols_mut(locked, r), ls.mat().subcols(0, r));
+        if r < active {
+            // The search space lost rank (a degenerate start or a solve at rounding level):
+            // random columns M-orthogonal to the rest, then Rayleigh–Ritz of the active block.
+            refill(&l, &m, &mut x, &mut lx, locked, r, &mut rng);
+            theta = rayleigh_ritz_orthonormal(
+                x.mat_mut().subcols_mut(locked, active),
+                lx.mat_mut().subcols_mut(locked, active),
+                active,
+            );
         }
+        let res_a = residual_norms(
+            &m,
+            x.mat().subcols(locked, theta.len()),
+            lx.mat().subcols(locked, theta.len()),
+            &theta,
+        );
+        vals.truncate(locked);
+        vals.extend_from_slice(&theta);
+        res.truncate(locked);
+        res.extend_from_slice(&res_a);
+        sort_pairs(&mut vals, &mut res, &mut x, &mut lx);
 
-        // Merge locked and new active pairs, ascending by eigenvalue.
-        let mut all: Vec<(f64, f64, Vec<f64>)> = Vec::with_capacity(p);
-        for j in 0..locked {
-            all.push((vals[j], res[j], x.col(j).to_vec()));
-        }
-        for j in 0..ax.n_cols() {
-            all.push((av[j], ar[j], ax.col(j).to_vec()));
-        }
-        all.sort_by(|a, b| a.0.total_cmp(&b.0));
-        vals = all.iter().map(|t| t.0).collect();
-        res = all.iter().map(|t| t.1).collect();
-        let cols: Vec<Vec<f64>> = all.into_iter().map(|t| t.2).collect();
-        x = Block::from_columns(n, &cols).expect("columns of length n");
         let now = max_wanted(&res, nev);
         let before = stats
             .residual_history
@@ -206,24 +309,194 @@ pub fn subspace_iteration(
         }
         stats.residual_history.push(now);
     }
-    Ok(pack(&vals, &x, &res, nev, config.tol, stats))
+    Ok(pack(x.mat(), &vals, &res, nev, config.tol, stats))
+}
+
+/// `S ← S − V (VᵀMS)` twice (classical Gram–Schmidt needs two passes, Giraud et al. 2005).
+/// `v` must be M-orthonormal.
+fn orth_against_block(m: &MassOp<'_>, v: MatRef<'_, f64>, mut s: MatMut<'_, f64>) {
+    if v.ncols() == 0 || s.ncols() == 0 {
+        return;
+    }
+    for _ in 0..2 {
+        let c = m_gram(m, v, s.rb());
+        sub_mul(s.rb_mut(), v, c.as_ref());
+    }
+}
+
+/// SVQB M-orthonormalization of `s` (n by q) in place, with `ls` (its L-images, when given)
+/// following: columns whose M-norm is at most `floors[j]` are left out, as are directions of the
+/// scaled Gram matrix below `1e-12` of its largest eigenvalue. Returns the rank r; the first r
+/// columns of `s` are then M-orthonormal. An ill-conditioned Gram matrix gets a second pass over
+/// the rotated block (then well conditioned), so the result is orthonormal to rounding. The flag
+/// says whether the first Gram matrix was well conditioned (smallest kept eigenvalue above
+/// `1e-8` of the largest).
+fn svqb(
+    m: &MassOp<'_>,
+    mut s: MatMut<'_, f64>,
+    mut ls: Option<MatMut<'_, f64>>,
+    floors: &[f64],
+) -> (usize, bool) {
+    let mut rank = s.ncols();
+    let mut first_well_conditioned = true;
+    for pass in 0..2 {
+        let q = rank;
+        let mut sv = s.rb_mut().subcols_mut(0, q);
+        let g = m_gram(m, sv.rb(), sv.rb());
+        let d: Vec<f64> = (0..q)
+            .map(|j| {
+                let gjj = g[(j, j)];
+                let floor = if pass == 0 { floors[j] } else { 0.0 };
+                if gjj.is_finite() && gjj > 0.0 && gjj.sqrt() > floor {
+                    1.0 / gjj.sqrt()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let gs = Mat::<f64>::from_fn(q, q, |i, j| g[(i, j)] * d[i] * d[j]);
+        let (lam, qv) = sym_eig(gs.as_ref());
+        let top = lam.last().copied().unwrap_or(0.0);
+        // Largest eigenvalues first, so the best-determined directions lead.
+        let kept: Vec<usize> = (0..q)
+            .rev()
+            .filter(|&j| top > 0.0 && lam[j] > 1e-12 * top)
+            .collect();
+        let t = Mat::<f64>::from_fn(q, kept.len(), |i, c| {
+            d[i] * qv[(i, kept[c])] / lam[kept[c]].sqrt()
+        });
+        rotate_in_place(sv.rb_mut(), t.as_ref());
+        if let Some(l) = ls.as_mut() {
+            rotate_in_place(l.rb_mut().subcols_mut(0, q), t.as_ref());
+        }
+        rank = kept.len();
+        let well_conditioned = kept.last().is_none_or(|&j| lam[j] > 1e-8 * top);
+        if pass == 0 {
+            first_well_conditioned = well_conditioned;
+        }
+        if well_conditioned {
+            break;
+        }
+    }
+    (rank, first_well_conditioned)
+}
+
+/// Rayleigh–Ritz on an M-orthonormal search space `s` (n by q) with `ls = L·s`: overwrites the
+/// first `min(keep, q)` columns of `s` and `ls` with the lowest Ritz vectors and their L-images
+/// and returns their Ritz values, ascending.
+fn rayleigh_ritz_orthonormal(
+    mut s: MatMut<'_, f64>,
+    mut ls: MatMut<'_, f64>,
+    keep: usize,
+) -> Vec<f64> {
+    let k = gram(s.rb(), ls.rb());
+    let (vals, u) = sym_eig(k.as_ref());
+    let r = keep.min(s.ncols());
+    let w = u.as_ref().subcols(0, r);
+    rotate_in_place(s.rb_mut(), w);
+    rotate_in_place(ls.rb_mut(), w);
+    vals[..r].to_vec()
+}
+
+/// Replaces columns `start + have .. p` of `x` by random vectors M-orthonormal to columns
+/// `0 .. start + have` and among themselves, with fresh L-images.
+fn refill(
+    l: &Csr<'_>,
+    m: &MassOp<'_>,
+    x: &mut Block,
+    lx: &mut Block,
+    start: usize,
+    have: usize,
+    rng: &mut ChaCha8Rng,
+) {
+    let n = x.n_rows();
+    let keep = start + have;
+    let missing = x.n_cols() - keep;
+    if missing == 0 {
+        return;
+    }
+    let mut w = Mat::<f64>::zeros(n, missing);
+    for j in 0..missing {
+        random_vec(rng, n, w.col_as_slice_mut(j));
+    }
+    let basis = x.mat().subcols(0, keep).to_owned();
+    let norms0 = col_m_norms(m, w.as_ref());
+    orth_against(m, basis.as_ref(), w.as_mut());
+    orthonormalize_block(m, basis.as_ref(), &mut w, &norms0, rng);
+    x.mat_mut().subcols_mut(keep, missing).copy_from(w.as_ref());
+    apply_csr(
+        l,
+        x.mat().subcols(keep, missing),
+        lx.mat_mut().subcols_mut(keep, missing),
+    );
+}
+
+/// Sorts the pairs ascending by value (stable), permuting the columns of `x` and `lx` alike.
+/// Locked pairs usually stay first, so this is almost always the identity and copies nothing.
+fn sort_pairs(vals: &mut Vec<f64>, res: &mut Vec<f64>, x: &mut Block, lx: &mut Block) {
+    let mut order: Vec<usize> = (0..vals.len()).collect();
+    order.sort_by(|&a, &b| vals[a].total_cmp(&vals[b]));
+    if order.iter().enumerate().all(|(i, &o)| i == o) {
+        return;
+    }
+    *vals = order.iter().map(|&o| vals[o]).collect();
+    *res = order.iter().map(|&o| res[o]).collect();
+    let xs = x.clone();
+    let lxs = lx.clone();
+    for (dst, &src) in order.iter().enumerate() {
+        x.col_mut(dst).copy_from_slice(xs.col(src));
+        lx.col_mut(dst).copy_from_slice(lxs.col(src));
+    }
 }
 
 fn max_wanted(res: &[f64], nev: usize) -> f64 {
     res.iter().take(nev).fold(0.0f64, |a, &r| a.max(r))
 }
 
-fn pack(
-    vals: &[f64],
+/// Recomputes `L·x` and the residuals of the first `nev` pairs.
+fn refresh(
+    l: &Csr<'_>,
+    m: &MassOp<'_>,
     x: &Block,
+    lx: &mut Block,
+    vals: &[f64],
+    res: &mut [f64],
+    nev: usize,
+) {
+    apply_csr(l, x.mat().subcols(0, nev), lx.mat_mut().subcols_mut(0, nev));
+    let fresh = residual_norms(
+        m,
+        x.mat().subcols(0, nev),
+        lx.mat().subcols(0, nev),
+        &vals[..nev],
+    );
+    res[..nev].copy_from_slice(&fresh);
+}
+
+/// The first `nev` pairs, eigenvectors sign-normalized (largest-magnitude entry positive).
+fn pack(
+    x: MatRef<'_, f64>,
+    vals: &[f64],
     res: &[f64],
     nev: usize,
     tol: f64,
     stats: SolveStats,
 ) -> Eigenpairs {
+    let mut eigenvectors = Block::from_mat(x.subcols(0, nev));
+    for j in 0..nev {
+        let c = eigenvectors.col_mut(j);
+        let best = c
+            .iter()
+            .fold(0.0f64, |b, &v| if v.abs() > b.abs() { v } else { b });
+        if best < 0.0 {
+            for v in c.iter_mut() {
+                *v = -*v;
+            }
+        }
+    }
     Eigenpairs {
         eigenvalues: vals[..nev].to_vec(),
-        eigenvectors: x.columns(0, nev),
+        eigenvectors,
         residuals: res[..nev].to_vec(),
         n_converged: count_accepted(&res[..nev], &vals[..nev], tol, stats.residual_floor),
         stats,

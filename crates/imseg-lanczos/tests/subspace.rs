@@ -204,3 +204,50 @@ fn sparse_mass_pencil_matches_dense() {
     }
     assert!(m_orthonormality_error(&r.eigenvectors, &mass).unwrap() < 1e-10);
 }
+
+#[test]
+fn multi_chunk_solve_is_bit_identical_on_one_and_two_threads() {
+    // 110 × 100 grid: 11,000 rows, so the block kernels split every product into three row
+    // chunks and two threads really share them.
+    let l = kron_sum(&path(110), &path(100));
+    let n = l.rows();
+    let m = random_mass(n, 0.5, 1.5, 11);
+    let mass = Mass::Diagonal(&m);
+    let mut lc = LanczosConfig::default();
+    lc.block_size = 4;
+    let reference = imseg_lanczos::lanczos(l.view(), &mass, 12, &lc).unwrap();
+    let x0 = perturbed(&reference.eigenvectors, &m, 12, 1e-3, 3);
+    let a = shifted(l.view(), &mass, -1e-3).unwrap();
+    let sym = Symbolic::analyze(a.view()).unwrap();
+    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let run =
+        || subspace_iteration(l.view(), &mass, &fact, &x0, 6, &SubspaceConfig::default()).unwrap();
+    let on = |t: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .unwrap()
+            .install(run)
+    };
+    let (one, two) = (on(1), on(2));
+    let bits = |r: &imseg_lanczos::Eigenpairs| {
+        r.eigenvectors
+            .as_slice()
+            .iter()
+            .chain(&r.eigenvalues)
+            .map(|x| x.to_bits())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&one), bits(&two));
+    for k in 0..6 {
+        assert_close(
+            one.eigenvalues[k],
+            reference.eigenvalues[k],
+            1e-10,
+            1e-9,
+            &format!("λ{k}"),
+        );
+        assert!(one.residuals[k] <= 1e-10, "residual {}", one.residuals[k]);
+    }
+    assert!(m_orthonormality_error(&one.eigenvectors, &mass).unwrap() < 1e-10);
+}
