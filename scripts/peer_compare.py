@@ -4,8 +4,8 @@
 For each mesh: `imseg segment MESH -k 10 --json` (release binary) and
 `pyseg.py MESH --k 10 --proxy 2000 --json t.json --quiet` (single-threaded BLAS/OpenMP, as in
 the peer's RESULTS.md), alternated in fresh processes. Reported per side: median wall time of
-the whole process, median in-process pipeline time (imseg: "total_seconds" of its JSON, the sum
-of the pipeline stages after reading; pyseg: "total_s", the sum of its stages from reading the
+the whole process, median in-process pipeline time (imseg: "total_seconds" of its JSON, the wall
+time of the pipeline after reading; pyseg: "total_s", the sum of its stages from reading the
 file, without its ~0.9 s of imports) and the peak RSS of the process (wait4 ru_maxrss). Ratios
 are peer / imseg. Repetitions: 3 when the slower side's first run is under 60 s, else 1.
 

@@ -1,5 +1,5 @@
 //! Times the full-resolution refinement under several guard/acceleration settings.
-//! Run: `cargo run --release -p imseg-segment --example refine_variants -- MESH [SUBDIVISIONS]`
+//! Run: `cargo run --release -p imseg-segment --example refine_variants -- MESH [SUBDIVISIONS [VARIANT]]`
 #![allow(clippy::print_stdout)]
 
 use imseg_halfedge::generators::{Subdivision, subdivide};
@@ -13,6 +13,8 @@ fn main() {
         return;
     };
     let levels: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(0);
+    // Optional third argument: run only the variant with this index (0-based, in the order below).
+    let only: Option<usize> = args.next().and_then(|s| s.parse().ok());
     let mut soup = io::read_path(path.as_ref()).expect("mesh reads");
     for _ in 0..levels {
         soup = subdivide(&soup, Subdivision::Loop);
@@ -25,7 +27,12 @@ fn main() {
         (Some(10), false),
         (Some(10), true),
         (Some(20), false),
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    .filter(|(i, _)| only.is_none_or(|o| o == *i))
+    .map(|(_, v)| v)
+    {
         let mut config = SegmentConfig::default();
         config.k = KChoice::Fixed(10);
         config.refine.guard = guard;
@@ -34,12 +41,17 @@ fn main() {
         let r = segment(&mesh.positions, &mesh.triangles, &config).expect("segments");
         let f = r.refinement.as_ref().expect("proxy path");
         println!(
-            "guard {guard:?} accelerate {accelerate}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, fell back {}",
+            "guard {guard:?} accelerate {accelerate}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, fell back {}, residuals {}",
             t.elapsed().as_secs_f64(),
             r.timings.get("factorize"),
             r.timings.get("refine"),
             f.iterations,
-            f.fell_back_to_lanczos
+            f.fell_back_to_lanczos,
+            f.residual_history
+                .iter()
+                .map(|r| format!("{r:.1e}"))
+                .collect::<Vec<_>>()
+                .join(" ")
         );
     }
 }

@@ -5,7 +5,6 @@
 use std::time::Instant;
 
 use imseg_lanczos::{Block, Eigenpairs};
-use imseg_laplacian::{LaplacianConfig, operators};
 use serde::Serialize;
 
 use crate::band::{Band, BandConfig, Operator, compute_band};
@@ -17,7 +16,7 @@ use crate::labels::{
     split_labels_by_component,
 };
 use crate::pipeline_error::PipelineError;
-use crate::refine::{RefineConfig, RefineReport, refine};
+use crate::refine::{FineSystem, RefineConfig, RefineReport, prepare_fine, refine};
 use crate::reorder::{Reordering, morton_order};
 use crate::timing::Timings;
 
@@ -132,8 +131,12 @@ pub struct Segmentation {
     pub eigenvectors: Block,
     /// One level, or one per hierarchy candidate (increasing k).
     pub levels: Vec<Level>,
-    /// Wall time per stage, seconds.
+    /// Wall time per stage, seconds. With a proxy, `laplacian_full` and `factorize` run on a
+    /// second core at the same time as `decimate`, `laplacian` and `band`, so the stages add up
+    /// to more than [`Segmentation::wall_seconds`].
     pub timings: Timings,
+    /// Wall time of the whole [`segment`] call, seconds.
+    pub wall_seconds: f64,
 }
 
 /// Segments the clean mesh `triangles` over `positions`.
@@ -147,6 +150,7 @@ pub fn segment(
     config: &SegmentConfig,
 ) -> Result<Segmentation, PipelineError> {
     let mut timings = Timings::default();
+    let start = Instant::now();
     let t = Instant::now();
     let order = if config.reorder {
         morton_order(positions)
@@ -159,8 +163,32 @@ pub fn segment(
 
     let mut band_config = config.band.clone();
     band_config.operator = Operator::Generalized;
-    let band = compute_band(&work_positions, &work_triangles, &band_config)?;
-    timings.extend(&band.timings);
+    // With a proxy, the full-resolution pencil (assembly, symbolic analysis, Cholesky) does not
+    // depend on the band: it is built on a second core while the first decimates and solves the
+    // proxy. Both branches are deterministic, so the result does not depend on the thread count.
+    let (band, fine_system) = if band_config.uses_proxy(work_positions.len()) {
+        let mut fine_timings = Timings::default();
+        let (band, fine) = rayon::join(
+            || compute_band(&work_positions, &work_triangles, &band_config),
+            || {
+                prepare_fine(
+                    &work_positions,
+                    &work_triangles,
+                    band_config.mass,
+                    &mut fine_timings,
+                )
+            },
+        );
+        let band = band?;
+        let fine = fine?;
+        timings.extend(&band.timings);
+        timings.extend(&fine_timings);
+        (band, Some(fine))
+    } else {
+        let band = compute_band(&work_positions, &work_triangles, &band_config)?;
+        timings.extend(&band.timings);
+        (band, None)
+    };
 
     let n_zero = count_zero_eigenvalues(band.eigenvalues());
     let candidates = rank_gaps(band.eigenvalues(), config.gap_rule, config.k_range)?;
@@ -172,14 +200,11 @@ pub fn segment(
     )?;
     let k_max = ks.iter().copied().max().unwrap_or(1);
 
-    let (fine, refinement) = full_resolution_pairs(
-        &work_positions,
-        &work_triangles,
-        &band,
-        k_max,
-        config,
-        &mut timings,
-    )?;
+    let (fine, refinement) =
+        full_resolution_pairs(fine_system.as_ref(), &band, k_max, config, &mut timings)?;
+    // The factorization is the largest allocation of the run; clustering does not need it.
+    drop(fine_system);
+    drop(work_positions);
 
     let mut levels = Vec::with_capacity(ks.len());
     for &k in &ks {
@@ -204,6 +229,7 @@ pub fn segment(
         band,
         levels,
         timings,
+        wall_seconds: start.elapsed().as_secs_f64(),
     })
 }
 
@@ -274,40 +300,23 @@ fn choose_ks(
 
 /// The first `k` eigenpairs at full resolution: refined from the proxy, or the band itself.
 fn full_resolution_pairs(
-    positions: &[[f64; 3]],
-    triangles: &[[u32; 3]],
+    fine: Option<&FineSystem>,
     band: &Band,
     k: usize,
     config: &SegmentConfig,
     timings: &mut Timings,
 ) -> Result<(Eigenpairs, Option<RefineReport>), PipelineError> {
-    let Some(proxy) = &band.proxy else {
+    let (Some(proxy), Some(fine)) = (&band.proxy, fine) else {
         let mut pairs = band.pairs.clone();
         pairs.eigenvalues.truncate(k);
         pairs.residuals.truncate(k);
         pairs.eigenvectors = pairs.eigenvectors.columns(0, k);
         return Ok((pairs, None));
     };
-    let t = Instant::now();
-    let lap = |source| PipelineError::Laplacian {
-        mesh: "full",
-        source,
-    };
-    let ops = operators(
-        positions,
-        triangles,
-        config.band.mass,
-        &LaplacianConfig::default(),
-    )
-    .map_err(lap)?;
-    let (l, m) = (ops.stiffness, ops.mass);
-    timings.push("laplacian_full", t);
     let refined = refine(
-        &l,
-        &m,
+        fine,
         &proxy.prolongation,
         &band.pairs.eigenvectors,
-        &band.pairs.eigenvalues,
         k,
         &config.refine,
         timings,

@@ -13,6 +13,8 @@ use imseg_lanczos::{
     Block, EigenError, Eigenpairs, Factorization, LanczosConfig, Mass, SubspaceConfig, Symbolic,
     lanczos_with_factorization, shifted, subspace_iteration,
 };
+use imseg_laplacian::{LaplacianConfig, MassKind, operators};
+use rayon::prelude::*;
 use serde::Serialize;
 use sprs::CsMat;
 
@@ -75,20 +77,88 @@ pub struct Refined {
     pub report: RefineReport,
 }
 
-/// Refines the first `k` eigenvectors of the fine pencil `(l, mass)` from coarse eigenvectors
-/// `coarse` (#V_coarse by ≥ k, ascending `coarse_values`) and the prolongation `p`
+/// The full-resolution pencil, factorized: what [`refine`] needs besides the proxy.
+///
+/// It depends only on the fine mesh (not on the band), so the pipeline builds it on a second
+/// core while the first decimates and solves the proxy.
+#[derive(Debug)]
+pub struct FineSystem {
+    /// Cotangent stiffness `L`, #V by #V.
+    pub stiffness: CsMat<f64>,
+    /// Lumped mass, #V entries.
+    pub mass: Vec<f64>,
+    /// The shift σ of the factorization (see [`weyl_shift`]).
+    pub sigma: f64,
+    /// Cholesky (or LDLᵀ fallback) of `L − σM`.
+    pub factorization: Factorization,
+}
+
+/// The shift of the full-resolution factorization: `σ = −0.05 · 4π / area`, a twentieth of
+/// Weyl's estimate of the first nonzero eigenvalue of a closed surface (λ₁ ≈ 4π / area; 1 on
+/// the unit sphere against the exact 2), computed from the mass alone so the factorization
+/// need not wait for the band. The convergence rate of pair i is (λ_i − σ)/(λ_{p+1} − σ), so a
+/// σ near 0 costs nothing, and staying a fraction of λ₁ away from the zero eigenvalue keeps
+/// `L − σM` well conditioned (κ ≈ λ_max/|σ|).
+#[must_use]
+pub fn weyl_shift(mass: &[f64]) -> f64 {
+    let area: f64 = mass.iter().sum();
+    if area.is_finite() && area > 0.0 {
+        -0.05 * 4.0 * std::f64::consts::PI / area
+    } else {
+        -1e-2
+    }
+}
+
+/// Builds and factorizes the full-resolution pencil: `L` and `M` in one pass, σ by
+/// [`weyl_shift`], one Cholesky of `L − σM` (stages `laplacian_full` and `factorize`).
+///
+/// # Errors
+/// [`PipelineError::Laplacian`] for degenerate input, [`PipelineError::Eigen`] when the
+/// factorization fails.
+pub fn prepare_fine(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    mass_kind: MassKind,
+    timings: &mut Timings,
+) -> Result<FineSystem, PipelineError> {
+    let eig = |source| PipelineError::Eigen {
+        mesh: "full",
+        source,
+    };
+    let t = Instant::now();
+    let ops = operators(positions, triangles, mass_kind, &LaplacianConfig::default()).map_err(
+        |source| PipelineError::Laplacian {
+            mesh: "full",
+            source,
+        },
+    )?;
+    timings.push("laplacian_full", t);
+    let t = Instant::now();
+    let sigma = weyl_shift(&ops.mass);
+    let mass_op = Mass::Diagonal(&ops.mass);
+    let a = shifted(ops.stiffness.view(), &mass_op, sigma).map_err(eig)?;
+    let symbolic = Symbolic::analyze(a.view()).map_err(eig)?;
+    let factorization = Factorization::new_with_fallback(&symbolic, a.view()).map_err(eig)?;
+    timings.push("factorize", t);
+    Ok(FineSystem {
+        stiffness: ops.stiffness,
+        mass: ops.mass,
+        sigma,
+        factorization,
+    })
+}
+
+/// Refines the first `k` eigenvectors of the factorized fine pencil `fine` from coarse
+/// eigenvectors `coarse` (#V_coarse by ≥ k, ascending) and the prolongation `p`
 /// (#V_fine by #V_coarse).
 ///
 /// # Errors
-/// [`PipelineError::Eigen`] when the factorization fails or neither the subspace iteration nor
-/// the Lanczos fallback converges; [`PipelineError::InvalidOption`] for `k` above the coarse
-/// band.
+/// [`PipelineError::Eigen`] when neither the subspace iteration nor the Lanczos fallback
+/// converges; [`PipelineError::InvalidOption`] for `k` above the coarse band.
 pub fn refine(
-    l: &CsMat<f64>,
-    mass: &[f64],
+    fine: &FineSystem,
     p: &CsMat<f64>,
     coarse: &Block,
-    coarse_values: &[f64],
     k: usize,
     config: &RefineConfig,
     timings: &mut Timings,
@@ -103,6 +173,7 @@ pub fn refine(
             coarse.n_cols()
         )));
     }
+    let l = &fine.stiffness;
     let n_fine = l.rows();
     let guard = config.guard.unwrap_or_else(|| (k / 2).max(4));
     let width = (k + guard).min(coarse.n_cols()).min(n_fine);
@@ -111,36 +182,15 @@ pub fn refine(
     let x0 = prolongate(p, coarse, width);
     timings.push("prolongate", t);
 
-    // σ a little below the spectrum, on the scale of the band: the convergence rate of pair i is
-    // (λ_i − σ)/(λ_{p+1} − σ), so σ near 0 costs nothing, and a fraction of the first nonzero
-    // eigenvalue keeps L − σM well conditioned.
-    let t = Instant::now();
-    let scale = coarse_values
-        .iter()
-        .copied()
-        .find(|&v| {
-            v > 1e-8
-                * coarse_values
-                    .last()
-                    .copied()
-                    .unwrap_or(1.0)
-                    .abs()
-                    .max(1e-300)
-        })
-        .unwrap_or(1.0);
-    let sigma = -0.05 * scale;
-    let mass_op = Mass::Diagonal(mass);
-    let a = shifted(l.view(), &mass_op, sigma).map_err(eig)?;
-    let symbolic = Symbolic::analyze(a.view()).map_err(eig)?;
-    let factor = Factorization::new_with_fallback(&symbolic, a.view()).map_err(eig)?;
-    timings.push("factorize", t);
-
+    let sigma = fine.sigma;
+    let mass_op = Mass::Diagonal(&fine.mass);
+    let factor = &fine.factorization;
     let t = Instant::now();
     let mut sc = SubspaceConfig::default();
     sc.tol = config.tol;
     sc.accelerate = config.accelerate;
     sc.max_iterations = config.max_iterations;
-    let result = subspace_iteration(l.view(), &mass_op, &factor, &x0, k, &sc);
+    let result = subspace_iteration(l.view(), &mass_op, factor, &x0, k, &sc);
     timings.push("refine", t);
     match result {
         Ok(pairs) => {
@@ -162,7 +212,7 @@ pub fn refine(
             let mut lc = LanczosConfig::default();
             lc.tol = config.tol;
             let pairs =
-                lanczos_with_factorization(l.view(), &mass_op, &factor, k, &lc).map_err(eig)?;
+                lanczos_with_factorization(l.view(), &mass_op, factor, k, &lc).map_err(eig)?;
             timings.push("lanczos_fallback", t);
             let report = RefineReport {
                 k,
@@ -181,16 +231,33 @@ pub fn refine(
     }
 }
 
-/// `P · coarse[:, 0..width]`, #V_fine by width.
+/// `P · coarse[:, 0..width]`, #V_fine by width (rows in parallel, each computed in a fixed
+/// order, so the result does not depend on the thread count).
 #[must_use]
 pub fn prolongate(p: &CsMat<f64>, coarse: &Block, width: usize) -> Block {
     let n_fine = p.rows();
+    let indptr = p.indptr();
+    let (indices, data) = (p.indices(), p.data());
+    let mut rows = vec![0.0; n_fine * width];
+    rows.par_chunks_mut(width.max(1))
+        .enumerate()
+        .for_each(|(i, out)| {
+            let range = indptr.outer_inds_sz(i);
+            for (j, o) in out.iter_mut().enumerate() {
+                let src = coarse.col(j);
+                *o = indices[range.clone()]
+                    .iter()
+                    .zip(&data[range.clone()])
+                    .map(|(&c, &w)| w * src[c])
+                    .sum();
+            }
+        });
+    // Row-major to the column-major block.
     let mut x = Block::zeros(n_fine, width);
     for j in 0..width {
-        let src = coarse.col(j);
         let dst = x.col_mut(j);
-        for (i, row) in p.outer_iterator().enumerate() {
-            dst[i] = row.iter().map(|(c, &w)| w * src[c]).sum();
+        for (i, d) in dst.iter_mut().enumerate() {
+            *d = rows[i * width + j];
         }
     }
     x

@@ -441,7 +441,7 @@ fn model_report(
         "eigenvalues": r.eigenvalues,
         "residuals": r.residuals,
         "timings": r.timings.0.iter().map(|(s, t)| json!({"stage": s, "seconds": t})).collect::<Vec<_>>(),
-        "segment_seconds": r.timings.total(),
+        "segment_seconds": r.wall_seconds,
         "truths": model.truths.iter().zip(truths).zip(per_truth).map(|((p, t), m)| {
             let mut v = metrics_json(m);
             v["file"] = json!(p.display().to_string());

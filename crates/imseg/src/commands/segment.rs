@@ -293,7 +293,7 @@ fn report(r: &Segmentation, loaded: &Loaded, input_labels: &[Vec<u32>]) -> serde
         })).collect::<Vec<_>>(),
         "segment_sizes": r.levels[0].segment_sizes,
         "timings": r.timings.0.iter().map(|(s, t)| json!({"stage": s, "seconds": t})).collect::<Vec<_>>(),
-        "total_seconds": r.timings.total(),
+        "total_seconds": r.wall_seconds,
     })
 }
 
@@ -368,7 +368,7 @@ fn human(r: &Segmentation, loaded: &Loaded) -> String {
         out,
         "time (s): {} | total {:.3}",
         times.join(", "),
-        r.timings.total()
+        r.wall_seconds
     );
     out
 }
