@@ -225,7 +225,9 @@ pub fn subspace_iteration(
             let norms0 = m_norms(&m, sr.rb());
             let mut rank = q - active;
             for pass in 0..2 {
-                orth_against_block(&m, x.mat(), sr.rb_mut());
+                // Two Gram–Schmidt passes the first time; the second round only has to remove
+                // what SVQB's scaling magnified, which one pass does.
+                orth_against_passes(&m, x.mat(), sr.rb_mut(), 2 - pass);
                 let floors: Vec<f64> = if pass == 0 {
                     norms0.iter().map(|v| 1e-10 * v).collect()
                 } else {
@@ -252,9 +254,10 @@ pub fn subspace_iteration(
                 s.mat().subcols(active, rank),
                 ls.mat_mut().subcols_mut(active, rank),
             );
-            rayleigh_ritz_orthonormal(
+            rayleigh_ritz_known_head(
                 s.mat_mut().subcols_mut(0, active + rank),
                 ls.mat_mut().subcols_mut(0, active + rank),
+                &vals[locked..],
                 active,
             )
         } else {
@@ -314,11 +317,16 @@ pub fn subspace_iteration(
 
 /// `S ← S − V (VᵀMS)` twice (classical Gram–Schmidt needs two passes, Giraud et al. 2005).
 /// `v` must be M-orthonormal.
-fn orth_against_block(m: &MassOp<'_>, v: MatRef<'_, f64>, mut s: MatMut<'_, f64>) {
+fn orth_against_block(m: &MassOp<'_>, v: MatRef<'_, f64>, s: MatMut<'_, f64>) {
+    orth_against_passes(m, v, s, 2);
+}
+
+/// `passes` rounds of `S ← S − V (VᵀMS)`.
+fn orth_against_passes(m: &MassOp<'_>, v: MatRef<'_, f64>, mut s: MatMut<'_, f64>, passes: usize) {
     if v.ncols() == 0 || s.ncols() == 0 {
         return;
     }
-    for _ in 0..2 {
+    for _ in 0..passes {
         let c = m_gram(m, v, s.rb());
         sub_mul(s.rb_mut(), v, c.as_ref());
     }
@@ -392,6 +400,36 @@ fn rayleigh_ritz_orthonormal(
     let k = gram(s.rb(), ls.rb());
     let (vals, u) = sym_eig(k.as_ref());
     let r = keep.min(s.ncols());
+    let w = u.as_ref().subcols(0, r);
+    rotate_in_place(s.rb_mut(), w);
+    rotate_in_place(ls.rb_mut(), w);
+    vals[..r].to_vec()
+}
+
+/// [`rayleigh_ritz_orthonormal`] for `s = [X_a, R]` whose first `theta.len()` columns are Ritz
+/// vectors with values `theta`: that block of `sᵀ L s` is `diag(theta)` (to rounding), so only
+/// the columns against `R` are formed, a third less work than the full Gram matrix.
+fn rayleigh_ritz_known_head(
+    mut s: MatMut<'_, f64>,
+    mut ls: MatMut<'_, f64>,
+    theta: &[f64],
+    keep: usize,
+) -> Vec<f64> {
+    let (q, a) = (s.ncols(), theta.len());
+    let tail = gram(s.rb(), ls.rb().subcols(a, q - a));
+    let k = Mat::<f64>::from_fn(q, q, |i, j| match (i < a, j < a) {
+        (true, true) => {
+            if i == j {
+                theta[i]
+            } else {
+                0.0
+            }
+        }
+        (_, false) => tail[(i, j - a)],
+        (false, true) => tail[(j, i - a)],
+    });
+    let (vals, u) = sym_eig(k.as_ref());
+    let r = keep.min(q);
     let w = u.as_ref().subcols(0, r);
     rotate_in_place(s.rb_mut(), w);
     rotate_in_place(ls.rb_mut(), w);
