@@ -245,6 +245,21 @@ impl Factorization {
         if rhs.ncols() == 0 {
             return;
         }
+        // A multi-column solve is bound by reading the factor; two halves solved side by side
+        // share that read across both cores (measured 1.3–1.5× faster for 14 columns at 933k
+        // vertices, where faer's own Par::rayon(2) is 3–4× slower). The split is fixed, not
+        // chosen by the thread count, so the result is bit-identical on any rayon pool.
+        if rhs.ncols() >= 4 {
+            let half = rhs.ncols().div_ceil(2);
+            let (a, b) = rhs.split_at_col_mut(half);
+            rayon::join(|| self.solve_group(a), || self.solve_group(b));
+            return;
+        }
+        self.solve_group(rhs);
+    }
+
+    /// One sequential multi-column solve.
+    fn solve_group(&self, rhs: faer::MatMut<'_, f64>) {
         let sym = &*self.symbolic.inner;
         let req = sym.solve_in_place_scratch::<f64>(rhs.ncols(), Par::Seq);
         let mut buf = MemBuffer::new(req);
