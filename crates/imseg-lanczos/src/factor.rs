@@ -9,7 +9,7 @@
 
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{Block, EigenError};
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
@@ -19,7 +19,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, Par, Side};
 use sprs::{CsMat, CsMatView};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// The symbolic analysis (AMD ordering, elimination tree, supernodes) of a sparsity pattern,
 /// shared by every numeric [`Factorization`] of a matrix with exactly that pattern.
@@ -120,6 +120,41 @@ pub struct Factorization {
     symbolic: Symbolic,
     values: Vec<f64>,
     kind: FactorKind,
+    scratch: ScratchPool,
+}
+
+/// Solve workspaces kept between solves. faer's solve permutes the right-hand side into a
+/// #V-row workspace; a fresh one per solve is a fresh run of page faults (about 50 MB per
+/// half-solve at 933k vertices), so the buffers are reused. Their contents never leak into a
+/// result: faer overwrites the workspace before reading it.
+#[derive(Default)]
+struct ScratchPool(Mutex<Vec<(StackReq, MemBuffer)>>);
+
+impl std::fmt::Debug for ScratchPool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.0.lock().map_or(0, |v| v.len());
+        write!(f, "ScratchPool({n} buffers)")
+    }
+}
+
+impl ScratchPool {
+    /// A buffer for `req`: a kept one that is large enough, or a new one.
+    fn take(&self, req: StackReq) -> (StackReq, MemBuffer) {
+        if let Ok(mut pool) = self.0.lock() {
+            if let Some(i) = pool.iter().position(|(r, _)| {
+                r.size_bytes() >= req.size_bytes() && r.align_bytes() >= req.align_bytes()
+            }) {
+                return pool.swap_remove(i);
+            }
+        }
+        (req, MemBuffer::new(req))
+    }
+
+    fn give_back(&self, entry: (StackReq, MemBuffer)) {
+        if let Ok(mut pool) = self.0.lock() {
+            pool.push(entry);
+        }
+    }
 }
 
 impl Factorization {
@@ -150,6 +185,7 @@ impl Factorization {
                 symbolic: symbolic.clone(),
                 values,
                 kind: FactorKind::Llt,
+                scratch: ScratchPool::default(),
             }),
             Err(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }) => {
                 let row = symbolic.original_row(index);
@@ -206,6 +242,7 @@ impl Factorization {
             symbolic: symbolic.clone(),
             values,
             kind: FactorKind::Ldlt,
+            scratch: ScratchPool::default(),
         })
     }
 
@@ -262,7 +299,7 @@ impl Factorization {
     fn solve_group(&self, rhs: faer::MatMut<'_, f64>) {
         let sym = &*self.symbolic.inner;
         let req = sym.solve_in_place_scratch::<f64>(rhs.ncols(), Par::Seq);
-        let mut buf = MemBuffer::new(req);
+        let (kept, mut buf) = self.scratch.take(req);
         let stack = MemStack::new(&mut buf);
         match self.kind {
             FactorKind::Llt => LltRef::new(sym, &self.values).solve_in_place_with_conj(
@@ -278,6 +315,7 @@ impl Factorization {
                 stack,
             ),
         }
+        self.scratch.give_back((kept, buf));
     }
 
     /// Overwrites every column `b` of `rhs` (#V by k) with `A⁻¹ b`. Sequential, so the result is
