@@ -123,6 +123,10 @@ pub struct Factorization {
     scratch: ScratchPool,
 }
 
+/// Factor size (stored values) from which multi-column solves run as two halves in parallel:
+/// 16M values, 128 MB, several times the last-level cache.
+const SPLIT_SOLVE_MIN_VALUES: usize = 16 << 20;
+
 /// Solve workspaces kept between solves. faer's solve permutes the right-hand side into a
 /// #V-row workspace; a fresh one per solve is a fresh run of page faults (about 50 MB per
 /// half-solve at 933k vertices), so the buffers are reused. Their contents never leak into a
@@ -282,11 +286,19 @@ impl Factorization {
         if rhs.ncols() == 0 {
             return;
         }
-        // A multi-column solve is bound by reading the factor; two halves solved side by side
-        // share that read across both cores (measured 1.3–1.5× faster for 14 columns at 933k
-        // vertices, where faer's own Par::rayon(2) is 3–4× slower). The split is fixed, not
-        // chosen by the thread count, so the result is bit-identical on any rayon pool.
-        if rhs.ncols() >= 4 {
+        // A multi-column solve with a large factor is bound by reading the factor from memory;
+        // two halves solved side by side spread that over both cores (measured 1.3–1.5×
+        // faster for 14 columns at 933k vertices, 88M factor values, where faer's own
+        // Par::rayon(2) is 3–4× slower). With a factor that mostly fits in cache the halves
+        // only lose the wider block's efficiency (a direct 8-column Lanczos at 50k vertices
+        // was 20–30 % slower), hence the size threshold. The split depends on the matrix and
+        // the block, never on the thread count, so results are bit-identical on any pool.
+        self.solve_blocks(rhs, self.values.len() >= SPLIT_SOLVE_MIN_VALUES);
+    }
+
+    /// Solves in two parallel halves when `split` and the block has four or more columns.
+    fn solve_blocks(&self, rhs: faer::MatMut<'_, f64>, split: bool) {
+        if split && rhs.ncols() >= 4 {
             let half = rhs.ncols().div_ceil(2);
             let (a, b) = rhs.split_at_col_mut(half);
             rayon::join(|| self.solve_group(a), || self.solve_group(b));
@@ -451,5 +463,39 @@ mod tests {
         for i in 0..5 {
             assert!((b.col(0)[i] - x[i]).abs() < 1e-10);
         }
+    }
+
+    #[test]
+    fn block_solve_in_two_halves_is_exact_and_reuses_workspaces() {
+        let n = 40;
+        let l = path(n);
+        let m: Vec<f64> = (0..n).map(|i| 1.0 + (i % 3) as f64).collect();
+        let a = shifted(l.view(), &Mass::Diagonal(&m), -0.25).unwrap();
+        let sym = Symbolic::analyze(a.view()).unwrap();
+        let f = Factorization::new(&sym, a.view()).unwrap();
+        let csr = Csr::new(a.view(), "a").unwrap();
+        // Seven columns: split 4 + 3; solving twice must reuse the kept workspaces.
+        for round in 0..2 {
+            let xs: Vec<Vec<f64>> = (0..7)
+                .map(|j| {
+                    (0..n)
+                        .map(|i| ((i * (j + 2) + round) as f64).cos())
+                        .collect()
+                })
+                .collect();
+            let mut b = Block::zeros(n, 7);
+            for (j, x) in xs.iter().enumerate() {
+                csr.mul_vec(x, b.col_mut(j));
+            }
+            // The halves are used for large factors only; force them here.
+            f.solve_blocks(b.mat_mut(), true);
+            for (j, x) in xs.iter().enumerate() {
+                for i in 0..n {
+                    assert!((b.col(j)[i] - x[i]).abs() < 1e-12, "column {j}, row {i}");
+                }
+            }
+        }
+        let kept = f.scratch.0.lock().map(|v| v.len()).unwrap_or(0);
+        assert!((1..=2).contains(&kept), "{kept} workspaces kept");
     }
 }
