@@ -18,8 +18,10 @@
 //! Conventions: eigenvalues ascending; eigenvectors M-orthonormal (`XᵀMX = I`); the residual of
 //! a pair is `‖Lx − λMx‖_{M⁻¹} / ((|λ| + 1) ‖x‖_M)` (see [`residuals`]); a pair is converged when
 //! it meets the tolerance or lies at the rounding floor of that residual
-//! ([`SolveStats::residual_floor`]). All computation is
-//! sequential in a fixed order and seeded, so output is bit-identical on any thread count.
+//! ([`SolveStats::residual_floor`]). Parallel work is split independently of the thread count
+//! (fixed row chunks of the block kernels with partial sums added in chunk order, fixed halves of
+//! large block solves) and random vectors are seeded, so output is bit-identical on any rayon
+//! pool.
 //!
 //! ```
 //! use imseg_lanczos::{lanczos, LanczosConfig, Mass};
