@@ -34,8 +34,21 @@ fn col(x: MatRef<'_, f64>, j: usize) -> &[f64] {
         .as_slice()
 }
 
-/// Adds per-chunk partial results in chunk order.
-fn sum_partials(parts: Vec<Mat<f64>>, rows: usize, cols: usize) -> Mat<f64> {
+/// `Σ_chunks part(r0, len)` over the row chunks of `0..n`: the parts (each `rows` by `cols`) are
+/// computed in parallel and added in chunk order, so the sum does not depend on the thread count.
+fn chunk_sum(
+    n: usize,
+    rows: usize,
+    cols: usize,
+    part: impl Fn(usize, usize) -> Mat<f64> + Sync,
+) -> Mat<f64> {
+    let parts: Vec<Mat<f64>> = (0..n_chunks(n))
+        .into_par_iter()
+        .map(|c| {
+            let (r0, len) = chunk_rows(c, n);
+            part(r0, len)
+        })
+        .collect();
     let mut total = Mat::<f64>::zeros(rows, cols);
     for p in parts {
         total += &p;
@@ -43,70 +56,46 @@ fn sum_partials(parts: Vec<Mat<f64>>, rows: usize, cols: usize) -> Mat<f64> {
     total
 }
 
+/// `A[r0..r0+len]ᵀ · B` for a chunk `b` of `len` rows, `p` by `q`.
+fn chunk_gram(a: MatRef<'_, f64>, r0: usize, b: MatRef<'_, f64>) -> Mat<f64> {
+    let mut g = Mat::<f64>::zeros(a.ncols(), b.ncols());
+    matmul(
+        g.as_mut(),
+        Accum::Replace,
+        a.subrows(r0, b.nrows()).transpose(),
+        b,
+        1.0,
+        Par::Seq,
+    );
+    g
+}
+
 /// `AᵀB` for `a` (n by p) and `b` (n by q).
 pub(crate) fn gram(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     let n = a.nrows();
     debug_assert_eq!(b.nrows(), n);
-    let (p, q) = (a.ncols(), b.ncols());
-    if p == 0 || q == 0 || n == 0 {
-        return Mat::zeros(p, q);
-    }
-    let parts: Vec<Mat<f64>> = (0..n_chunks(n))
-        .into_par_iter()
-        .map(|c| {
-            let (r0, len) = chunk_rows(c, n);
-            let mut g = Mat::<f64>::zeros(p, q);
-            matmul(
-                g.as_mut(),
-                Accum::Replace,
-                a.subrows(r0, len).transpose(),
-                b.subrows(r0, len),
-                1.0,
-                Par::Seq,
-            );
-            g
-        })
-        .collect();
-    sum_partials(parts, p, q)
+    chunk_sum(n, a.ncols(), b.ncols(), |r0, len| {
+        chunk_gram(a, r0, b.subrows(r0, len))
+    })
 }
 
 /// `AᵀMB`. For a diagonal mass the weights are applied chunk by chunk; a sparse mass is
 /// applied to all of `b` first (one #V by q temporary: the sparse mass is the rare case).
 pub(crate) fn m_gram(m: &MassOp<'_>, a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     let n = a.nrows();
-    let (p, q) = (a.ncols(), b.ncols());
+    let q = b.ncols();
     match m {
         MassOp::Identity(_) => gram(a, b),
-        MassOp::Diagonal(d) => {
-            if p == 0 || q == 0 || n == 0 {
-                return Mat::zeros(p, q);
+        MassOp::Diagonal(d) => chunk_sum(n, a.ncols(), q, |r0, len| {
+            let mut db = Mat::<f64>::zeros(len, q);
+            for j in 0..q {
+                let src = &col(b, j)[r0..r0 + len];
+                for ((o, s), w) in db.col_as_slice_mut(j).iter_mut().zip(src).zip(&d[r0..]) {
+                    *o = s * w;
+                }
             }
-            let parts: Vec<Mat<f64>> = (0..n_chunks(n))
-                .into_par_iter()
-                .map(|c| {
-                    let (r0, len) = chunk_rows(c, n);
-                    let mut db = Mat::<f64>::zeros(len, q);
-                    for j in 0..q {
-                        let src = &col(b, j)[r0..r0 + len];
-                        for ((o, s), w) in db.col_as_slice_mut(j).iter_mut().zip(src).zip(&d[r0..])
-                        {
-                            *o = s * w;
-                        }
-                    }
-                    let mut g = Mat::<f64>::zeros(p, q);
-                    matmul(
-                        g.as_mut(),
-                        Accum::Replace,
-                        a.subrows(r0, len).transpose(),
-                        db.as_ref(),
-                        1.0,
-                        Par::Seq,
-                    );
-                    g
-                })
-                .collect();
-            sum_partials(parts, p, q)
-        }
+            chunk_gram(a, r0, db.as_ref())
+        }),
         MassOp::Sparse(..) => {
             let mut mb = Mat::<f64>::zeros(n, q);
             apply_m(m, b, mb.as_mut());
@@ -230,28 +219,16 @@ pub(crate) fn m_norms(m: &MassOp<'_>, x: MatRef<'_, f64>) -> Vec<f64> {
             return (0..q).map(|j| g[(j, j)].max(0.0).sqrt()).collect();
         }
     };
-    let parts: Vec<Vec<f64>> = (0..n_chunks(n))
-        .into_par_iter()
-        .map(|c| {
-            let (r0, len) = chunk_rows(c, n);
-            (0..q)
-                .map(|j| {
-                    let xs = &col(x, j)[r0..r0 + len];
-                    match d {
-                        Some(d) => xs.iter().zip(&d[r0..]).map(|(v, w)| v * v * w).sum(),
-                        None => xs.iter().map(|v| v * v).sum(),
-                    }
-                })
-                .collect()
+    let tot = chunk_sum(n, 1, q, |r0, len| {
+        Mat::<f64>::from_fn(1, q, |_, j| {
+            let xs = &col(x, j)[r0..r0 + len];
+            match d {
+                Some(d) => xs.iter().zip(&d[r0..]).map(|(v, w)| v * v * w).sum(),
+                None => xs.iter().map(|v| v * v).sum(),
+            }
         })
-        .collect();
-    let mut tot = vec![0.0f64; q];
-    for p in parts {
-        for (t, v) in tot.iter_mut().zip(p) {
-            *t += v;
-        }
-    }
-    tot.into_iter().map(|v| v.max(0.0).sqrt()).collect()
+    });
+    (0..q).map(|j| tot[(0, j)].max(0.0).sqrt()).collect()
 }
 
 /// Residuals `‖L x_j − θ_j M x_j‖_{M⁻¹} / ((|θ_j| + 1) ‖x_j‖_M)` from the columns of `x` and of
@@ -278,37 +255,26 @@ pub(crate) fn residual_norms(
                 MassOp::Diagonal(d) => Some(*d),
                 _ => None,
             };
-            // Per chunk: (Σ r²/m, Σ m x²) for every column, added in chunk order.
-            let parts: Vec<Vec<(f64, f64)>> = (0..n_chunks(n))
-                .into_par_iter()
-                .map(|c| {
-                    let (r0, len) = chunk_rows(c, n);
-                    (0..q)
-                        .map(|j| {
-                            let xs = &col(x, j)[r0..r0 + len];
-                            let ls = &col(lx, j)[r0..r0 + len];
-                            let (mut num, mut den) = (0.0, 0.0);
-                            for i in 0..len {
-                                let mi = d.map_or(1.0, |d| d[r0 + i]);
-                                let r = ls[i] - theta[j] * mi * xs[i];
-                                num += r * r / mi;
-                                den += mi * xs[i] * xs[i];
-                            }
-                            (num, den)
-                        })
-                        .collect()
-                })
-                .collect();
-            let mut tot = vec![(0.0, 0.0); q];
-            for p in parts {
-                for (t, v) in tot.iter_mut().zip(p) {
-                    t.0 += v.0;
-                    t.1 += v.1;
+            // Per chunk: Σ r²/m (row 0) and Σ m x² (row 1) for every column.
+            let tot = chunk_sum(n, 2, q, |r0, len| {
+                let mut part = Mat::<f64>::zeros(2, q);
+                for j in 0..q {
+                    let xs = &col(x, j)[r0..r0 + len];
+                    let ls = &col(lx, j)[r0..r0 + len];
+                    let (mut num, mut den) = (0.0, 0.0);
+                    for i in 0..len {
+                        let mi = d.map_or(1.0, |d| d[r0 + i]);
+                        let r = ls[i] - theta[j] * mi * xs[i];
+                        num += r * r / mi;
+                        den += mi * xs[i] * xs[i];
+                    }
+                    part[(0, j)] = num;
+                    part[(1, j)] = den;
                 }
-            }
-            tot.iter()
-                .zip(theta)
-                .map(|(&(a, b), &t)| finish(a, b, t))
+                part
+            });
+            (0..q)
+                .map(|j| finish(tot[(0, j)], tot[(1, j)], theta[j]))
                 .collect()
         }
         MassOp::Sparse(..) => {
