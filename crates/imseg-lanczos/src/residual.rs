@@ -126,7 +126,14 @@ pub(crate) fn finalize(
     let mut block = block.columns(0, keep);
     let lx = lx.columns(0, keep);
     let res = residual_norms(m, block.mat(), lx.mat(), &vals);
-    for j in 0..keep {
+    normalize_signs(&mut block);
+    (vals, block, res)
+}
+
+/// Flips every column whose entry of largest magnitude is negative (the eigenvector sign
+/// convention of [`crate::Eigenpairs`]).
+pub(crate) fn normalize_signs(block: &mut Block) {
+    for j in 0..block.n_cols() {
         let c = block.col_mut(j);
         let best = c
             .iter()
@@ -137,7 +144,6 @@ pub(crate) fn finalize(
             }
         }
     }
-    (vals, block, res)
 }
 
 /// The rounding floor of the residual: `16 ε · g` with `g = max_i Σ_j |L_ij| / sqrt(M_ii M_jj)`,

@@ -31,7 +31,7 @@ use crate::kernels::{
     apply_csr, apply_m, copy, gram, m_gram, m_norms, residual_norms, rotate_in_place, sub_mul,
 };
 use crate::linalg::{col_m_norms, orth_against, orthonormalize_block, random_vec, sym_eig};
-use crate::residual::{check_block, count_accepted, rounding_floor};
+use crate::residual::{check_block, count_accepted, normalize_signs, rounding_floor};
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{Block, EigenError, Eigenpairs, SolveStats};
 use faer::prelude::{Reborrow, ReborrowMut};
@@ -392,26 +392,17 @@ fn svqb(
 /// Rayleigh–Ritz on an M-orthonormal search space `s` (n by q) with `ls = L·s`: overwrites the
 /// first `min(keep, q)` columns of `s` and `ls` with the lowest Ritz vectors and their L-images
 /// and returns their Ritz values, ascending.
-fn rayleigh_ritz_orthonormal(
-    mut s: MatMut<'_, f64>,
-    mut ls: MatMut<'_, f64>,
-    keep: usize,
-) -> Vec<f64> {
+fn rayleigh_ritz_orthonormal(s: MatMut<'_, f64>, ls: MatMut<'_, f64>, keep: usize) -> Vec<f64> {
     let k = gram(s.rb(), ls.rb());
-    let (vals, u) = sym_eig(k.as_ref());
-    let r = keep.min(s.ncols());
-    let w = u.as_ref().subcols(0, r);
-    rotate_in_place(s.rb_mut(), w);
-    rotate_in_place(ls.rb_mut(), w);
-    vals[..r].to_vec()
+    ritz_rotate(k.as_ref(), s, ls, keep)
 }
 
 /// [`rayleigh_ritz_orthonormal`] for `s = [X_a, R]` whose first `theta.len()` columns are Ritz
 /// vectors with values `theta`: that block of `sᵀ L s` is `diag(theta)` (to rounding), so only
 /// the columns against `R` are formed, a third less work than the full Gram matrix.
 fn rayleigh_ritz_known_head(
-    mut s: MatMut<'_, f64>,
-    mut ls: MatMut<'_, f64>,
+    s: MatMut<'_, f64>,
+    ls: MatMut<'_, f64>,
     theta: &[f64],
     keep: usize,
 ) -> Vec<f64> {
@@ -428,8 +419,19 @@ fn rayleigh_ritz_known_head(
         (_, false) => tail[(i, j - a)],
         (false, true) => tail[(j, i - a)],
     });
-    let (vals, u) = sym_eig(k.as_ref());
-    let r = keep.min(q);
+    ritz_rotate(k.as_ref(), s, ls, keep)
+}
+
+/// Eigen-decomposes the projected `k = sᵀ L s` and rotates `s` and `ls` onto its lowest
+/// `min(keep, q)` eigenvectors; returns their values.
+fn ritz_rotate(
+    k: MatRef<'_, f64>,
+    mut s: MatMut<'_, f64>,
+    mut ls: MatMut<'_, f64>,
+    keep: usize,
+) -> Vec<f64> {
+    let (vals, u) = sym_eig(k);
+    let r = keep.min(s.ncols());
     let w = u.as_ref().subcols(0, r);
     rotate_in_place(s.rb_mut(), w);
     rotate_in_place(ls.rb_mut(), w);
@@ -521,17 +523,7 @@ fn pack(
     stats: SolveStats,
 ) -> Eigenpairs {
     let mut eigenvectors = Block::from_mat(x.subcols(0, nev));
-    for j in 0..nev {
-        let c = eigenvectors.col_mut(j);
-        let best = c
-            .iter()
-            .fold(0.0f64, |b, &v| if v.abs() > b.abs() { v } else { b });
-        if best < 0.0 {
-            for v in c.iter_mut() {
-                *v = -*v;
-            }
-        }
-    }
+    normalize_signs(&mut eigenvectors);
     Eigenpairs {
         eigenvalues: vals[..nev].to_vec(),
         eigenvectors,

@@ -187,48 +187,37 @@ fn solve_band(
                 source,
             }),
         };
-    let pairs = match config.operator {
+    // The matrix to solve with its mass; the cotangent operators come from one pass over the
+    // triangles (both on the same mollified geometry).
+    let cotan = || {
+        operators(
+            positions,
+            triangles,
+            config.mass,
+            &LaplacianConfig::default(),
+        )
+        .map_err(lap)
+    };
+    let (matrix, mass) = match config.operator {
         Operator::Generalized => {
-            // One pass over the triangles gives both, on the same mollified geometry.
-            let ops = operators(
-                positions,
-                triangles,
-                config.mass,
-                &LaplacianConfig::default(),
-            )
-            .map_err(lap)?;
-            let (l, m) = (ops.stiffness, ops.mass);
-            timings.push("laplacian", t);
-            let t = Instant::now();
-            let pairs = solve(&l, Mass::Diagonal(&m))?;
-            timings.push("band", t);
-            pairs
+            let ops = cotan()?;
+            (ops.stiffness, Some(ops.mass))
         }
         Operator::Paper => {
-            // One pass over the triangles gives both, on the same mollified geometry.
-            let ops = operators(
-                positions,
-                triangles,
-                config.mass,
-                &LaplacianConfig::default(),
-            )
-            .map_err(lap)?;
-            let (l, m) = (ops.stiffness, ops.mass);
-            let s = paper_operator(&l, &m);
-            timings.push("laplacian", t);
-            let t = Instant::now();
-            let pairs = solve(&s, Mass::Identity)?;
-            timings.push("band", t);
-            pairs
+            let ops = cotan()?;
+            (paper_operator(&ops.stiffness, &ops.mass), None)
         }
-        Operator::Combinatorial => {
-            let l = combinatorial_laplacian(positions.len(), triangles).map_err(lap)?;
-            timings.push("laplacian", t);
-            let t = Instant::now();
-            let pairs = solve(&l, Mass::Identity)?;
-            timings.push("band", t);
-            pairs
-        }
+        Operator::Combinatorial => (
+            combinatorial_laplacian(positions.len(), triangles).map_err(lap)?,
+            None,
+        ),
     };
+    timings.push("laplacian", t);
+    let t = Instant::now();
+    let pairs = match &mass {
+        Some(m) => solve(&matrix, Mass::Diagonal(m))?,
+        None => solve(&matrix, Mass::Identity)?,
+    };
+    timings.push("band", t);
     Ok(pairs)
 }
