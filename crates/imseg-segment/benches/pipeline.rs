@@ -33,7 +33,7 @@ use sprs::CsMat;
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
 
 /// Stage names in pipeline order (those a run did not have print as `-`).
-const STAGES: [&str; 14] = [
+const STAGES: [&str; 15] = [
     "reorder",
     "decimate",
     "laplacian",
@@ -41,6 +41,7 @@ const STAGES: [&str; 14] = [
     "laplacian_full",
     "prolongate",
     "factorize",
+    "face_topology",
     "refine",
     "lanczos_fallback",
     "embedding",
@@ -51,7 +52,7 @@ const STAGES: [&str; 14] = [
 ];
 
 /// Index of the wall-clock total in `STAGES` (the CPU seconds follow it).
-const TOTAL: usize = 12;
+const TOTAL: usize = 13;
 
 /// A benchmark mesh: a file under `DATA` and how many Loop subdivisions to apply.
 struct Case {

@@ -4,6 +4,8 @@
 //! connected mesh), vertex i is embedded as `(y₁(i), …, y_k(i))`: the paper sets the embedding
 //! dimension equal to the number of segments `k`.
 
+use rayon::prelude::*;
+
 /// Which embedding to build from the eigenvectors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum EmbeddingKind {
@@ -49,12 +51,16 @@ pub fn embed(
     };
     let d = columns.len();
     let mut points = vec![0.0; n * d];
-    for (c, &(j, scale)) in columns.iter().enumerate() {
-        let col = &vectors[j * n..(j + 1) * n];
-        for i in 0..n {
-            points[i * d + c] = col[i] * scale;
-        }
+    if d == 0 {
+        return (points, d);
     }
+    // Row by row in parallel: each output row is written once, contiguously (a column at a
+    // time would stride through the whole output d times).
+    points.par_chunks_mut(d).enumerate().for_each(|(i, row)| {
+        for (out, &(j, scale)) in row.iter_mut().zip(&columns) {
+            *out = vectors[j * n + i] * scale;
+        }
+    });
     (points, d)
 }
 

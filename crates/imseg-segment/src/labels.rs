@@ -10,6 +10,8 @@
 //! are adjacent when they share an edge (a non-manifold edge makes all its faces pairwise
 //! adjacent).
 
+use rayon::slice::ParallelSliceMut;
+
 use crate::SegmentError;
 
 /// Checks that every vertex index of `triangles` is below `n_vertices`.
@@ -168,6 +170,25 @@ pub(crate) struct FaceAdjacency {
     pub(crate) nbr: Vec<u32>,
 }
 
+/// What the labelling stages need to know about the faces, independent of any labels: the
+/// edge adjacency (islands) and the vertex-connected components. The pipeline builds it once,
+/// beside the factorization, and reuses it for every hierarchy level.
+pub(crate) struct FaceTopology {
+    pub(crate) adjacency: FaceAdjacency,
+    pub(crate) components: (Vec<u32>, usize),
+}
+
+impl FaceTopology {
+    pub(crate) fn new(triangles: &[[u32; 3]]) -> Self {
+        let (adjacency, components) =
+            rayon::join(|| face_adjacency(triangles), || face_components(triangles));
+        Self {
+            adjacency,
+            components,
+        }
+    }
+}
+
 /// The sorted list of `(edge key, face)` for every face corner; groups of equal keys are the
 /// faces around one edge. Keys are `(min, max)` vertex pairs packed into a u64.
 pub(crate) fn sorted_edge_faces(triangles: &[[u32; 3]]) -> Vec<(u64, u32)> {
@@ -182,7 +203,9 @@ pub(crate) fn sorted_edge_faces(triangles: &[[u32; 3]]) -> Vec<(u64, u32)> {
             e.push((((lo as u64) << 32) | hi as u64, f as u32));
         }
     }
-    e.sort_unstable();
+    // Equal elements are identical tuples, so the parallel sort's result does not depend on
+    // the thread count.
+    e.par_sort_unstable();
     e
 }
 
@@ -202,30 +225,38 @@ pub(crate) fn for_each_edge_group(edges: &[(u64, u32)], mut visit: impl FnMut(u6
 pub(crate) fn face_adjacency(triangles: &[[u32; 3]]) -> FaceAdjacency {
     let n_f = triangles.len();
     let edges = sorted_edge_faces(triangles);
-    let mut pairs: Vec<(u32, u32)> = Vec::new();
-    for_each_edge_group(&edges, |_, g| {
+    // Counting sort by face instead of sorting the 2·#E (face, neighbour) pairs: count, fill
+    // in edge order, then sort each face's few neighbours, which gives the same lists.
+    let mut start = vec![0usize; n_f + 1];
+    let each_pair = |g: &[(u64, u32)], visit: &mut dyn FnMut(u32, u32)| {
         for x in 0..g.len() {
             for y in x + 1..g.len() {
                 let (f, h) = (g[x].1, g[y].1);
                 if f != h {
-                    pairs.push((f, h));
-                    pairs.push((h, f));
+                    visit(f, h);
+                    visit(h, f);
                 }
             }
         }
+    };
+    for_each_edge_group(&edges, |_, g| {
+        each_pair(g, &mut |f, _| start[f as usize + 1] += 1);
     });
-    pairs.sort_unstable();
-    let mut start = vec![0usize; n_f + 1];
-    for &(f, _) in &pairs {
-        start[f as usize + 1] += 1;
-    }
     for f in 0..n_f {
         start[f + 1] += start[f];
     }
-    FaceAdjacency {
-        start,
-        nbr: pairs.into_iter().map(|(_, h)| h).collect(),
+    let mut fill = start.clone();
+    let mut nbr = vec![0u32; start[n_f]];
+    for_each_edge_group(&edges, |_, g| {
+        each_pair(g, &mut |f, h| {
+            nbr[fill[f as usize]] = h;
+            fill[f as usize] += 1;
+        });
+    });
+    for f in 0..n_f {
+        nbr[start[f]..start[f + 1]].sort_unstable();
     }
+    FaceAdjacency { start, nbr }
 }
 
 /// Connected components of the mesh: faces sharing a vertex are in the same component (so two
@@ -304,7 +335,16 @@ pub fn split_labels_by_component(
     labels: &[u32],
 ) -> Result<ComponentSplit, SegmentError> {
     check_len("face labels", triangles.len(), labels.len())?;
-    let (comp, n_components) = face_components(triangles);
+    Ok(split_by_components(&face_components(triangles), labels))
+}
+
+/// [`split_labels_by_component`] with the components already computed (`components` as
+/// [`face_components`] returns them, for the same faces as `labels`).
+pub(crate) fn split_by_components(
+    components: &(Vec<u32>, usize),
+    labels: &[u32],
+) -> ComponentSplit {
+    let (comp, n_components) = (&components.0, components.1);
     let keyed: Vec<u64> = comp
         .iter()
         .zip(labels)
@@ -340,12 +380,12 @@ pub fn split_labels_by_component(
             new_id[slot]
         })
         .collect();
-    Ok(ComponentSplit {
+    ComponentSplit {
         labels: out,
         n_labels: next as usize,
         n_components,
         labels_split,
-    })
+    }
 }
 
 /// Options for [`merge_islands`].
@@ -397,7 +437,8 @@ pub struct IslandReport {
 /// component, or an isolated piece) keeps its label, so merges never cross mesh components.
 /// Each merge removes at least one island, so the loop terminates.
 ///
-/// Shapes: `triangles` #F, `face_labels` #F (modified in place). Cost O(F log F) per pass.
+/// Shapes: `triangles` #F, `face_labels` #F (modified in place). Cost O(F log F) for the
+/// adjacency, then O(F α(F)) per pass.
 ///
 /// # Example
 /// ```
@@ -418,8 +459,21 @@ pub fn merge_islands(
     config: &IslandConfig,
 ) -> Result<IslandReport, SegmentError> {
     check_len("face labels", triangles.len(), face_labels.len())?;
-    let adj = face_adjacency(triangles);
-    let n_f = triangles.len();
+    Ok(merge_islands_on(
+        &face_adjacency(triangles),
+        face_labels,
+        config,
+    ))
+}
+
+/// [`merge_islands`] on a face adjacency already built (by [`face_adjacency`], for the same
+/// faces as `face_labels`).
+pub(crate) fn merge_islands_on(
+    adj: &FaceAdjacency,
+    face_labels: &mut [u32],
+    config: &IslandConfig,
+) -> IslandReport {
+    let n_f = face_labels.len();
     let mut report = IslandReport::default();
     let original = face_labels.to_vec();
 
@@ -530,7 +584,7 @@ pub fn merge_islands(
         .zip(face_labels.iter())
         .filter(|(a, b)| a != b)
         .count();
-    Ok(report)
+    report
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 use std::time::Instant;
 
 use imseg_lanczos::{Block, Eigenpairs};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::band::{Band, BandConfig, Operator, compute_band};
@@ -12,8 +13,8 @@ use crate::embedding::{EmbeddingKind, embed};
 use crate::gaps::{Candidate, GapRule, count_zero_eigenvalues, rank_gaps};
 use crate::kmeans::{KMeansConfig, kmeans};
 use crate::labels::{
-    IslandConfig, IslandReport, face_labels, merge_islands, relabel_compact,
-    split_labels_by_component,
+    FaceTopology, IslandConfig, IslandReport, face_labels, merge_islands_on, relabel_compact,
+    split_by_components,
 };
 use crate::pipeline_error::PipelineError;
 use crate::refine::{FineSystem, RefineConfig, RefineReport, prepare_fine, refine};
@@ -131,9 +132,10 @@ pub struct Segmentation {
     pub eigenvectors: Block,
     /// One level, or one per hierarchy candidate (increasing k).
     pub levels: Vec<Level>,
-    /// Wall time per stage, seconds. With a proxy, `laplacian_full` and `factorize` run on a
-    /// second core at the same time as `decimate`, `laplacian` and `band`, so the stages add up
-    /// to more than [`Segmentation::wall_seconds`].
+    /// Wall time per stage, seconds. With a proxy, `laplacian_full`, `factorize` and
+    /// `face_topology` (the face adjacency and components the labelling needs) run on a second
+    /// core at the same time as `decimate`, `laplacian` and `band`, so the stages add up to more
+    /// than [`Segmentation::wall_seconds`].
     pub timings: Timings,
     /// Wall time of the whole [`segment`] call, seconds.
     pub wall_seconds: f64,
@@ -166,28 +168,37 @@ pub fn segment(
     // With a proxy, the full-resolution pencil (assembly, symbolic analysis, Cholesky) does not
     // depend on the band: it is built on a second core while the first decimates and solves the
     // proxy. Both branches are deterministic, so the result does not depend on the thread count.
-    let (band, fine_system) = if band_config.uses_proxy(work_positions.len()) {
+    // The face topology of the labelling stages goes on the second core too: the decimation
+    // branch is the longer one, so it comes for free there.
+    let (band, fine_system, topology) = if band_config.uses_proxy(work_positions.len()) {
         let mut fine_timings = Timings::default();
-        let (band, fine) = rayon::join(
+        let (band, (fine, topology)) = rayon::join(
             || compute_band(&work_positions, &work_triangles, &band_config),
             || {
-                prepare_fine(
+                let fine = prepare_fine(
                     &work_positions,
                     &work_triangles,
                     band_config.mass,
                     &mut fine_timings,
-                )
+                );
+                let t = Instant::now();
+                let topology = FaceTopology::new(&work_triangles);
+                fine_timings.push("face_topology", t);
+                (fine, topology)
             },
         );
         let band = band?;
         let fine = fine?;
         timings.extend(&band.timings);
         timings.extend(&fine_timings);
-        (band, Some(fine))
+        (band, Some(fine), topology)
     } else {
         let band = compute_band(&work_positions, &work_triangles, &band_config)?;
         timings.extend(&band.timings);
-        (band, None)
+        let t = Instant::now();
+        let topology = FaceTopology::new(&work_triangles);
+        timings.push("face_topology", t);
+        (band, None, topology)
     };
 
     let n_zero = count_zero_eigenvalues(band.eigenvalues());
@@ -213,6 +224,7 @@ pub fn segment(
             k,
             n_zero,
             &work_triangles,
+            &topology,
             &order,
             config,
             &mut timings,
@@ -238,10 +250,20 @@ fn restore_rows(x: &Block, order: &Reordering) -> Block {
     if order.is_identity() {
         return x.clone();
     }
-    let mut out = Block::zeros(x.n_rows(), x.n_cols());
-    for j in 0..x.n_cols() {
-        out.col_mut(j).copy_from_slice(&order.restore(x.col(j)));
+    let n = x.n_rows();
+    let mut out = Block::zeros(n, x.n_cols());
+    if n == 0 {
+        return out;
     }
+    out.as_mut_slice()
+        .par_chunks_mut(n)
+        .enumerate()
+        .for_each(|(j, col)| {
+            let src = x.col(j);
+            for (o, &r) in col.iter_mut().zip(&order.rank) {
+                *o = src[r as usize];
+            }
+        });
     out
 }
 
@@ -330,6 +352,7 @@ fn cluster_level(
     k: usize,
     n_zero: usize,
     triangles: &[[u32; 3]],
+    topology: &FaceTopology,
     order: &Reordering,
     config: &SegmentConfig,
     timings: &mut Timings,
@@ -356,10 +379,10 @@ fn cluster_level(
         d,
         &clustering.centroids,
     )?;
-    let split = split_labels_by_component(triangles, &faces)?;
+    let split = split_by_components(&topology.components, &faces);
     let mut faces = split.labels;
     let islands = if config.merge_islands {
-        merge_islands(triangles, &mut faces, &IslandConfig::default())?
+        merge_islands_on(&topology.adjacency, &mut faces, &IslandConfig::default())
     } else {
         IslandReport::default()
     };
