@@ -138,18 +138,24 @@ impl Block {
         }
     }
 
+    /// Keeps the first `count` columns, in place (they are the prefix of the column-major data,
+    /// so nothing is copied). Panics when `count > n_cols` (a caller bug).
+    pub fn truncate_cols(&mut self, count: usize) {
+        assert!(
+            count <= self.n_cols,
+            "cannot keep {count} of {} columns",
+            self.n_cols
+        );
+        self.data.truncate(count * self.n_rows);
+        self.n_cols = count;
+    }
+
     pub(crate) fn mat(&self) -> MatRef<'_, f64> {
         MatRef::from_column_major_slice(&self.data, self.n_rows, self.n_cols)
     }
 
     pub(crate) fn mat_mut(&mut self) -> MatMut<'_, f64> {
         MatMut::from_column_major_slice_mut(&mut self.data, self.n_rows, self.n_cols)
-    }
-
-    pub(crate) fn from_mat(m: MatRef<'_, f64>) -> Block {
-        let mut b = Block::zeros(m.nrows(), m.ncols());
-        b.mat_mut().copy_from(m);
-        b
     }
 }
 
@@ -166,5 +172,15 @@ mod tests {
         assert!(Block::from_col_major(2, 2, vec![0.0; 3]).is_err());
         let m = b.mat();
         assert_eq!(m[(0, 2)], 5.0);
+    }
+
+    #[test]
+    fn truncate_cols_keeps_the_leading_columns() {
+        let mut b = Block::from_col_major(2, 3, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).unwrap();
+        b.truncate_cols(2);
+        assert_eq!((b.n_rows(), b.n_cols()), (2, 2));
+        assert_eq!(b.as_slice(), &[1.0, 2.0, 3.0, 4.0]);
+        b.truncate_cols(0);
+        assert_eq!(b.as_slice(), &[] as &[f64]);
     }
 }

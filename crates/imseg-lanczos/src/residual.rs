@@ -5,6 +5,7 @@ use crate::linalg::{mass_mul, tn};
 use crate::sparse::{Csr, Mass, MassOp};
 use crate::{Block, EigenError};
 use faer::{Mat, MatRef};
+use rayon::prelude::*;
 use sprs::CsMatView;
 
 /// Residuals `r_i = ‖L x_i − λ_i M x_i‖_{M⁻¹} / ((|λ_i| + 1) ‖x_i‖_M)` of the pairs
@@ -133,8 +134,12 @@ pub(crate) fn finalize(
 /// Flips every column whose entry of largest magnitude is negative (the eigenvector sign
 /// convention of [`crate::Eigenpairs`]).
 pub(crate) fn normalize_signs(block: &mut Block) {
-    for j in 0..block.n_cols() {
-        let c = block.col_mut(j);
+    let n = block.n_rows();
+    if n == 0 {
+        return;
+    }
+    // Columns are independent, so one per task; each is scanned in a fixed order.
+    block.as_mut_slice().par_chunks_mut(n).for_each(|c| {
         let best = c
             .iter()
             .fold(0.0f64, |b, &v| if v.abs() > b.abs() { v } else { b });
@@ -143,7 +148,7 @@ pub(crate) fn normalize_signs(block: &mut Block) {
                 *v = -*v;
             }
         }
-    }
+    });
 }
 
 /// The rounding floor of the residual: `16 ε · g` with `g = max_i Σ_j |L_ij| / sqrt(M_ii M_jj)`,

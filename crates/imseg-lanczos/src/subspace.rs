@@ -165,7 +165,7 @@ pub fn subspace_iteration(
             break;
         }
         if stats.iterations >= config.max_iterations {
-            let partial = pack(x.mat(), &vals, &res, nev, config.tol, stats);
+            let partial = pack(x, &vals, &res, nev, config.tol, stats);
             return Err(EigenError::NotConverged {
                 nev,
                 n_converged: partial.n_converged,
@@ -312,7 +312,7 @@ pub fn subspace_iteration(
         }
         stats.residual_history.push(now);
     }
-    Ok(pack(x.mat(), &vals, &res, nev, config.tol, stats))
+    Ok(pack(x, &vals, &res, nev, config.tol, stats))
 }
 
 /// `S ← S − V (VᵀMS)` twice (classical Gram–Schmidt needs two passes, Giraud et al. 2005).
@@ -513,16 +513,18 @@ fn refresh(
     res[..nev].copy_from_slice(&fresh);
 }
 
-/// The first `nev` pairs, eigenvectors sign-normalized (largest-magnitude entry positive).
+/// The first `nev` pairs, eigenvectors sign-normalized (largest-magnitude entry positive). The
+/// Ritz block is consumed: its first `nev` columns become the eigenvectors without a copy.
 fn pack(
-    x: MatRef<'_, f64>,
+    mut x: Block,
     vals: &[f64],
     res: &[f64],
     nev: usize,
     tol: f64,
     stats: SolveStats,
 ) -> Eigenpairs {
-    let mut eigenvectors = Block::from_mat(x.subcols(0, nev));
+    x.truncate_cols(nev);
+    let mut eigenvectors = x;
     normalize_signs(&mut eigenvectors);
     Eigenpairs {
         eigenvalues: vals[..nev].to_vec(),

@@ -231,35 +231,31 @@ pub fn refine(
     }
 }
 
-/// `P · coarse[:, 0..width]`, #V_fine by width (rows in parallel, each computed in a fixed
-/// order, so the result does not depend on the thread count).
+/// `P · coarse[:, 0..width]`, #V_fine by width (one column per task, each row summed in a
+/// fixed order, so the result does not depend on the thread count).
 #[must_use]
 pub fn prolongate(p: &CsMat<f64>, coarse: &Block, width: usize) -> Block {
     let n_fine = p.rows();
+    let mut x = Block::zeros(n_fine, width);
+    if n_fine == 0 {
+        return x;
+    }
     let indptr = p.indptr();
     let (indices, data) = (p.indices(), p.data());
-    let mut rows = vec![0.0; n_fine * width];
-    rows.par_chunks_mut(width.max(1))
+    x.as_mut_slice()
+        .par_chunks_mut(n_fine)
         .enumerate()
-        .for_each(|(i, out)| {
-            let range = indptr.outer_inds_sz(i);
-            for (j, o) in out.iter_mut().enumerate() {
-                let src = coarse.col(j);
+        .for_each(|(j, out)| {
+            let src = coarse.col(j);
+            for (i, o) in out.iter_mut().enumerate() {
+                let range = indptr.outer_inds_sz(i);
                 *o = indices[range.clone()]
                     .iter()
-                    .zip(&data[range.clone()])
+                    .zip(&data[range])
                     .map(|(&c, &w)| w * src[c])
                     .sum();
             }
         });
-    // Row-major to the column-major block.
-    let mut x = Block::zeros(n_fine, width);
-    for j in 0..width {
-        let dst = x.col_mut(j);
-        for (i, d) in dst.iter_mut().enumerate() {
-            *d = rows[i * width + j];
-        }
-    }
     x
 }
 
