@@ -1,5 +1,6 @@
 //! Times the full-resolution refinement under several guard/acceleration settings.
-//! Run: `cargo run --release -p imseg-segment --example refine_variants -- MESH [SUBDIVISIONS [VARIANT]]`
+//! Run: `cargo run --release -p imseg-segment --example refine_variants -- MESH [SUBDIVISIONS [VARIANT [K [GUARD]]]]`
+//! (K: segments, default 10; GUARD: the guard count of an extra variant, index 7)
 #![allow(clippy::print_stdout)]
 
 use imseg_halfedge::generators::{Subdivision, subdivide};
@@ -15,6 +16,8 @@ fn main() {
     let levels: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(0);
     // Optional third argument: run only the variant with this index (0-based, in the order below).
     let only: Option<usize> = args.next().and_then(|s| s.parse().ok());
+    let k: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(10);
+    let extra_guard: Option<usize> = args.next().and_then(|s| s.parse().ok());
     let mut soup = io::read_path(path.as_ref()).expect("mesh reads");
     for _ in 0..levels {
         soup = subdivide(&soup, Subdivision::Loop);
@@ -27,6 +30,9 @@ fn main() {
         (Some(10), false),
         (Some(10), true),
         (Some(20), false),
+        (Some(4), true),
+        (Some(7), true),
+        (extra_guard, true),
     ]
     .into_iter()
     .enumerate()
@@ -34,14 +40,14 @@ fn main() {
     .map(|(_, v)| v)
     {
         let mut config = SegmentConfig::default();
-        config.k = KChoice::Fixed(10);
+        config.k = KChoice::Fixed(k);
         config.refine.guard = guard;
         config.refine.accelerate = accelerate;
         let t = std::time::Instant::now();
         let r = segment(&mesh.positions, &mesh.triangles, &config).expect("segments");
         let f = r.refinement.as_ref().expect("proxy path");
         println!(
-            "guard {guard:?} accelerate {accelerate}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, fell back {}, residuals {}",
+            "k {k} guard {guard:?} accelerate {accelerate}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, fell back {}, residuals {}",
             t.elapsed().as_secs_f64(),
             r.timings.get("factorize"),
             r.timings.get("refine"),

@@ -339,6 +339,7 @@ fn full_resolution_pairs(
         fine,
         &proxy.prolongation,
         &band.pairs.eigenvectors,
+        band.eigenvalues(),
         k,
         &config.refine,
         timings,

@@ -23,7 +23,7 @@ use crate::timing::Timings;
 
 /// Options of [`refine`].
 ///
-/// `Default`: tolerance `1e-6`, at most 50 iterations, guard vectors `max(4, k/2)`.
+/// `Default`: tolerance `1e-6`, at most 50 iterations, guard vectors by [`default_guard`].
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct RefineConfig {
@@ -31,7 +31,7 @@ pub struct RefineConfig {
     pub tol: f64,
     /// Iteration cap of the subspace iteration before falling back to Lanczos.
     pub max_iterations: usize,
-    /// Extra vectors beyond the `k` wanted ones; `None` = `max(4, k/2)`. More guard vectors
+    /// Extra vectors beyond the `k` wanted ones; `None` = [`default_guard`]. More guard vectors
     /// make the convergence rate `λ_k / λ_{p+1}` better at a higher cost per iteration.
     pub guard: Option<usize>,
     /// Use the accelerated (LOBPCG-style) search space of `imseg_lanczos::subspace_iteration`:
@@ -109,6 +109,30 @@ pub fn weyl_shift(mass: &[f64]) -> f64 {
     }
 }
 
+/// The guard vectors [`refine`] adds to `k` wanted pairs when [`RefineConfig::guard`] is `None`,
+/// from the proxy band `values` (ascending): `max(4, k/3)`, grown (up to `max(4, k/2)`) while
+/// the block would end inside a near-degenerate cluster of the band, i.e. while
+/// `(λ_{p+1} − λ_p)/λ_{p+1} < 1e-3` for `p = k + guard`.
+///
+/// Why: each step costs about `p` solve columns plus `p²` dense work per vertex, and measured
+/// over k = 5, 10, 20 on Igea (134k), the 933k armadillo and a 164k sphere, `k/3` guard vectors
+/// (at least 4) beat `k/2` by 8–15 % except on the sphere, whose multiplets the block must not
+/// split (3 guard vectors at k = 10 stalled there); its proxy band shows them as clusters
+/// with relative gaps near 1e-4, against 5e-3 and more between real shapes' eigenvalues.
+#[must_use]
+pub fn default_guard(k: usize, values: &[f64]) -> usize {
+    let (lo, hi) = ((k / 3).max(4), (k / 2).max(4));
+    let mut guard = lo;
+    while guard < hi {
+        let p = k + guard;
+        match (values.get(p - 1), values.get(p)) {
+            (Some(&a), Some(&b)) if b > 0.0 && (b - a) < 1e-3 * b => guard += 1,
+            _ => break,
+        }
+    }
+    guard
+}
+
 /// Builds and factorizes the full-resolution pencil: `L` and `M` in one pass, σ by
 /// [`weyl_shift`], one Cholesky of `L − σM` (stages `laplacian_full` and `factorize`).
 ///
@@ -149,8 +173,8 @@ pub fn prepare_fine(
 }
 
 /// Refines the first `k` eigenvectors of the factorized fine pencil `fine` from coarse
-/// eigenvectors `coarse` (#V_coarse by ≥ k, ascending) and the prolongation `p`
-/// (#V_fine by #V_coarse).
+/// eigenvectors `coarse` (#V_coarse by ≥ k, ascending, with eigenvalues `coarse_values`, which
+/// only choose the default guard) and the prolongation `p` (#V_fine by #V_coarse).
 ///
 /// # Errors
 /// [`PipelineError::Eigen`] when neither the subspace iteration nor the Lanczos fallback
@@ -159,6 +183,7 @@ pub fn refine(
     fine: &FineSystem,
     p: &CsMat<f64>,
     coarse: &Block,
+    coarse_values: &[f64],
     k: usize,
     config: &RefineConfig,
     timings: &mut Timings,
@@ -175,7 +200,9 @@ pub fn refine(
     }
     let l = &fine.stiffness;
     let n_fine = l.rows();
-    let guard = config.guard.unwrap_or_else(|| (k / 2).max(4));
+    let guard = config
+        .guard
+        .unwrap_or_else(|| default_guard(k, coarse_values));
     let width = (k + guard).min(coarse.n_cols()).min(n_fine);
 
     let t = Instant::now();
@@ -268,4 +295,33 @@ fn truncate(mut pairs: Eigenpairs, k: usize) -> Eigenpairs {
         pairs.n_converged = pairs.n_converged.min(k);
     }
     pairs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_guard_is_a_third_of_k_and_does_not_split_clusters() {
+        // Distinct eigenvalues: max(4, k/3).
+        let distinct: Vec<f64> = (0..40).map(|i| i as f64).collect();
+        assert_eq!(default_guard(5, &distinct), 4);
+        assert_eq!(default_guard(10, &distinct), 4);
+        assert_eq!(default_guard(20, &distinct), 6);
+        // Unit-sphere multiplets l(l+1) (2l+1 copies, 1-based indices l² + 1 ..= (l + 1)²),
+        // split by 1e-5: at k = 10 a block of 14 ends inside the l = 3 multiplet (10..=16), so
+        // the guard grows to the cap max(4, k/2) = 5; at k = 20 a block of 26 ends just inside
+        // l = 5 (26..=36), so it grows to the cap 10.
+        let mut sphere = Vec::new();
+        for l in 0..7usize {
+            for m in 0..2 * l + 1 {
+                sphere.push((l * (l + 1)) as f64 * (1.0 + 1e-5 * m as f64));
+            }
+        }
+        assert_eq!(default_guard(10, &sphere), 5);
+        assert_eq!(default_guard(20, &sphere), 10);
+        // A short band never reads past its end.
+        assert_eq!(default_guard(10, &distinct[..12]), 4);
+        assert_eq!(default_guard(3, &[]), 4);
+    }
 }
