@@ -41,6 +41,17 @@ pub fn clean_config(args: &CleanArgs) -> CleanConfig {
 
 /// Reads `path`, cleans and builds it. Every failure is an input error naming the file.
 pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
+    load_and(path, args, |_| Ok(())).map(|(loaded, ())| loaded)
+}
+
+/// [`load`], with `work` run on the clean soup while the halfedge mesh is built on another
+/// core (the build only validates what cleaning guarantees, so the work need not wait for it).
+/// A failed build is reported before anything `work` returns: it is the input's fault.
+pub fn load_and<R: Send>(
+    path: &Path,
+    args: &CleanArgs,
+    work: impl FnOnce(&TriangleSoup) -> CmdResult<R> + Send,
+) -> CmdResult<(Loaded, R)> {
     let shown = path.display();
     // Reader errors already start with the path.
     let soup = imseg_halfedge::io::read_path(path).map_err(|e| Failure::Input(e.into()))?;
@@ -50,15 +61,23 @@ pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
     let (input_vertices, input_faces) = (soup.n_vertices(), soup.n_faces());
     let cleaned = imseg_halfedge::clean(&soup, &clean_config(args))
         .input_err(format!("{shown}: cannot make a valid mesh"))?;
-    let mesh = HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles)
-        .input_err(format!("{shown}: cannot build the halfedge mesh"))?;
-    Ok(Loaded {
-        path: path.to_path_buf(),
-        input_vertices,
-        input_faces,
-        input: soup,
-        soup: cleaned.soup,
-        report: cleaned.report,
-        mesh,
-    })
+    let clean_soup = &cleaned.soup;
+    let (mesh, result) = rayon::join(
+        || HalfedgeMesh::from_triangles(clean_soup.n_vertices(), &clean_soup.triangles),
+        || work(clean_soup),
+    );
+    let mesh = mesh.input_err(format!("{shown}: cannot build the halfedge mesh"))?;
+    let result = result?;
+    Ok((
+        Loaded {
+            path: path.to_path_buf(),
+            input_vertices,
+            input_faces,
+            input: soup,
+            soup: cleaned.soup,
+            report: cleaned.report,
+            mesh,
+        },
+        result,
+    ))
 }
