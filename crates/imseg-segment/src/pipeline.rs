@@ -132,10 +132,10 @@ pub struct Segmentation {
     pub eigenvectors: Block,
     /// One level, or one per hierarchy candidate (increasing k).
     pub levels: Vec<Level>,
-    /// Wall time per stage, seconds. With a proxy, `laplacian_full`, `factorize` and
-    /// `face_topology` (the face adjacency and components the labelling needs) run on a second
-    /// core at the same time as `decimate`, `laplacian` and `band`, so the stages add up to more
-    /// than [`Segmentation::wall_seconds`].
+    /// Wall time per stage, seconds. With a proxy, `laplacian_full` and `factorize` run on a
+    /// second core at the same time as `decimate`, `laplacian` and `band`, and `face_topology`
+    /// (the face adjacency and components the labelling needs) on whichever finishes first, so
+    /// the stages add up to more than [`Segmentation::wall_seconds`].
     pub timings: Timings,
     /// Wall time of the whole [`segment`] call, seconds.
     pub wall_seconds: f64,
@@ -168,12 +168,27 @@ pub fn segment(
     // With a proxy, the full-resolution pencil (assembly, symbolic analysis, Cholesky) does not
     // depend on the band: it is built on a second core while the first decimates and solves the
     // proxy. Both branches are deterministic, so the result does not depend on the thread count.
-    // The face topology of the labelling stages goes on the second core too: the decimation
-    // branch is the longer one, so it comes for free there.
-    let (band, fine_system, topology) = if band_config.uses_proxy(work_positions.len()) {
+    // The face topology of the labelling stages depends on the triangles alone: whichever
+    // branch finishes first builds it (the other waits for it, as it would for the join).
+    // Which one that is depends on the mesh and the machine, but the result does not.
+    let topology_cell = std::sync::OnceLock::new();
+    let topology_time = std::sync::OnceLock::new();
+    let face_topology = || {
+        topology_cell.get_or_init(|| {
+            let t = Instant::now();
+            let topology = FaceTopology::new(&work_triangles);
+            let _ = topology_time.set(t.elapsed().as_secs_f64());
+            topology
+        });
+    };
+    let (band, fine_system) = if band_config.uses_proxy(work_positions.len()) {
         let mut fine_timings = Timings::default();
-        let (band, (fine, topology)) = rayon::join(
-            || compute_band(&work_positions, &work_triangles, &band_config),
+        let (band, fine) = rayon::join(
+            || {
+                let band = compute_band(&work_positions, &work_triangles, &band_config);
+                face_topology();
+                band
+            },
             || {
                 let fine = prepare_fine(
                     &work_positions,
@@ -181,25 +196,28 @@ pub fn segment(
                     band_config.mass,
                     &mut fine_timings,
                 );
-                let t = Instant::now();
-                let topology = FaceTopology::new(&work_triangles);
-                fine_timings.push("face_topology", t);
-                (fine, topology)
+                face_topology();
+                fine
             },
         );
         let band = band?;
         let fine = fine?;
         timings.extend(&band.timings);
         timings.extend(&fine_timings);
-        (band, Some(fine), topology)
+        (band, Some(fine))
     } else {
         let band = compute_band(&work_positions, &work_triangles, &band_config)?;
         timings.extend(&band.timings);
-        let t = Instant::now();
-        let topology = FaceTopology::new(&work_triangles);
-        timings.push("face_topology", t);
-        (band, None, topology)
+        face_topology();
+        (band, None)
     };
+    timings.0.push((
+        "face_topology".to_string(),
+        topology_time.get().copied().unwrap_or(0.0),
+    ));
+    let topology = topology_cell
+        .into_inner()
+        .expect("both branches build the face topology before returning");
 
     let n_zero = count_zero_eigenvalues(band.eigenvalues());
     let candidates = rank_gaps(band.eigenvalues(), config.gap_rule, config.k_range)?;
