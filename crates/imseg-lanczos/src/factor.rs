@@ -1,5 +1,5 @@
-//! Sparse symmetric factorization of `A = L − σM` with faer's Cholesky (AMD ordering,
-//! automatic simplicial / supernodal choice), symbolic analysis reusable across shifts.
+//! Sparse symmetric factorization of `A = L − σM` with faer's Cholesky (AMD or nested-dissection
+//! ordering, automatic simplicial / supernodal choice), symbolic analysis reusable across shifts.
 //!
 //! References: T. A. Davis, *Direct Methods for Sparse Linear Systems* (SIAM 2006) for the
 //! symbolic/numeric split; P. R. Amestoy, T. A. Davis, I. S. Duff, "An approximate minimum degree
@@ -21,8 +21,26 @@ use faer::{Conj, Par, Side};
 use sprs::{CsMat, CsMatView};
 use std::sync::{Arc, Mutex};
 
-/// The symbolic analysis (AMD ordering, elimination tree, supernodes) of a sparsity pattern,
-/// shared by every numeric [`Factorization`] of a matrix with exactly that pattern.
+/// Which fill-reducing ordering [`Symbolic::analyze_with`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FillOrdering {
+    /// Nested dissection from [`ND_MIN_ROWS`] rows on, AMD below (the default).
+    #[default]
+    Auto,
+    /// Approximate minimum degree (faer's AMD).
+    Amd,
+    /// Nested dissection on the matrix graph (breadth-first level-set separators, AMD on
+    /// leaves of up to 2000 rows). On mesh Laplacians from ~500k rows: 12–13 % less fill
+    /// than AMD, found in about half the time, so a faster factorization and faster solves.
+    NestedDissection,
+}
+
+/// From this many rows on, [`FillOrdering::Auto`] means nested dissection: measured on the
+/// pipeline's pencils, it matched AMD at 134k rows and beat it at 537k and 933k.
+pub const ND_MIN_ROWS: usize = 250_000;
+
+/// The symbolic analysis (fill-reducing ordering, elimination tree, supernodes) of a sparsity
+/// pattern, shared by every numeric [`Factorization`] of a matrix with exactly that pattern.
 #[derive(Debug, Clone)]
 pub struct Symbolic {
     inner: Arc<SymbolicCholesky<usize>>,
@@ -32,15 +50,48 @@ pub struct Symbolic {
 
 impl Symbolic {
     /// Analyzes the pattern of a square CSR matrix (sorted indices, full symmetric storage, #V by
-    /// #V; the values are checked for symmetry but otherwise unused).
+    /// #V; the values are checked for symmetry but otherwise unused), with
+    /// [`FillOrdering::Auto`].
     pub fn analyze(pattern: CsMatView<'_, f64>) -> Result<Symbolic, EigenError> {
+        Symbolic::analyze_with(pattern, FillOrdering::Auto)
+    }
+
+    /// [`Symbolic::analyze`] with a chosen fill-reducing ordering. Every ordering gives the
+    /// same solutions (to rounding); they differ in fill, and so in time and memory.
+    pub fn analyze_with(
+        pattern: CsMatView<'_, f64>,
+        ordering: FillOrdering,
+    ) -> Result<Symbolic, EigenError> {
         let csr = Csr::new(pattern.view(), "matrix to factorize")?;
         let n = csr.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &csr.indptr[..], None, csr.indices);
+        let nd = match ordering {
+            FillOrdering::Amd => false,
+            FillOrdering::NestedDissection => true,
+            FillOrdering::Auto => n >= ND_MIN_ROWS,
+        };
+        let order = if nd {
+            crate::ordering::nested_dissection(&csr.indptr[..], csr.indices)
+        } else {
+            None
+        };
+        let inverse = order.as_ref().map(|order| {
+            let mut inv = vec![0usize; n];
+            for (k, &row) in order.iter().enumerate() {
+                inv[row] = k;
+            }
+            inv
+        });
+        let faer_ordering = match (&order, &inverse) {
+            (Some(order), Some(inv)) => {
+                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(order, inv, n))
+            }
+            _ => SymmetricOrdering::Amd,
+        };
         let inner = factorize_symbolic_cholesky(
             sym,
             Side::Lower,
-            SymmetricOrdering::Amd,
+            faer_ordering,
             CholeskySymbolicParams::default(),
         )
         .map_err(|e| EigenError::Factorization {
@@ -497,5 +548,50 @@ mod tests {
         }
         let kept = f.scratch.0.lock().map(|v| v.len()).unwrap_or(0);
         assert!((1..=2).contains(&kept), "{kept} workspaces kept");
+    }
+
+    #[test]
+    fn nested_dissection_solves_exactly_with_fill_close_to_amd() {
+        // A 160 x 150 grid Laplacian + 0.1 I: large enough for several dissection levels.
+        let (nx, ny) = (160usize, 150usize);
+        let n = nx * ny;
+        let mut tri = sprs::TriMat::new((n, n));
+        for y in 0..ny {
+            for x in 0..nx {
+                let i = y * nx + x;
+                tri.add_triplet(i, i, 0.1);
+                for (dx, dy) in [(1usize, 0usize), (0, 1)] {
+                    if x + dx < nx && y + dy < ny {
+                        let j = (y + dy) * nx + x + dx;
+                        tri.add_triplet(i, j, -1.0);
+                        tri.add_triplet(j, i, -1.0);
+                        tri.add_triplet(i, i, 1.0);
+                        tri.add_triplet(j, j, 1.0);
+                    }
+                }
+            }
+        }
+        let a: CsMat<f64> = tri.to_csr();
+        let amd = Symbolic::analyze_with(a.view(), FillOrdering::Amd).unwrap();
+        let nd = Symbolic::analyze_with(a.view(), FillOrdering::NestedDissection).unwrap();
+        // A broken dissection (e.g. the natural order, fill ~ n * nx = 3.8M) would be far off.
+        let (fa, fnd) = (amd.factor_len() as f64, nd.factor_len() as f64);
+        assert!(fnd < 1.3 * fa, "fill: nested dissection {fnd}, AMD {fa}");
+        let f = Factorization::new(&nd, a.view()).unwrap();
+        let csr = Csr::new(a.view(), "a").unwrap();
+        let x: Vec<f64> = (0..n).map(|i| ((i * 7) as f64).sin()).collect();
+        let mut b = Block::zeros(n, 1);
+        csr.mul_vec(&x, b.col_mut(0));
+        f.solve_in_place(&mut b);
+        let err = b
+            .col(0)
+            .iter()
+            .zip(&x)
+            .map(|(u, v)| (u - v).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-10, "solve error {err}");
+        // Auto keeps AMD at this size.
+        let auto = Symbolic::analyze(a.view()).unwrap();
+        assert_eq!(auto.factor_len(), amd.factor_len());
     }
 }

@@ -48,13 +48,14 @@ pub mod factor;
 mod kernels;
 mod lanczos;
 mod linalg;
+mod ordering;
 mod residual;
 mod sparse;
 mod subspace;
 
 pub use block::Block;
 pub use error::EigenError;
-pub use factor::{FactorKind, Factorization, Symbolic, shifted};
+pub use factor::{FactorKind, Factorization, FillOrdering, Symbolic, shifted};
 pub use lanczos::{LanczosConfig, Shift, lanczos, lanczos_with_factorization};
 pub use residual::{m_orthonormality_error, residuals};
 pub use sparse::Mass;
