@@ -87,7 +87,7 @@ fi
 
 if want peer; then
     cargo build -j 2 --release -p imseg 2>"$OUT/build-imseg.stderr" || { cat "$OUT/build-imseg.stderr"; exit 1; }
-    echo; echo "## Python peer (pyseg.py --k 10 --proxy 2000, scipy SuperLU) vs imseg segment -k 10"
+    echo; echo "## Python peer (pyseg.py --k 10 --proxy 2000; its solver, CHOLMOD when scikit-sparse is installed, is in the table) vs imseg segment -k 10"
     meshes=("$DATA/psb_dev/off/1.off" "$DATA/odedstein_meshes/koala/koala.obj.gz"
             "$DATA/common_3d_test_models/igea_triangles.off.gz")
     [ -f "$PEER_SPHERE" ] && meshes+=("$PEER_SPHERE")
