@@ -224,10 +224,16 @@ pub fn subspace_iteration(
             let mut sr = s.mat_mut().subcols_mut(active, q - active);
             let norms0 = m_norms(&m, sr.rb());
             let mut rank = q - active;
+            let mut polish_only = false;
             for pass in 0..2 {
                 // Two Gram–Schmidt passes the first time; the second round only has to remove
                 // what SVQB's scaling magnified, which one pass does.
                 orth_against_passes(&m, x.mat(), sr.rb_mut(), 2 - pass);
+                if polish_only {
+                    // SVQB was well conditioned, so the pass just removed ~1e-12 along X:
+                    // the columns stay M-orthonormal among themselves to that level.
+                    break;
+                }
                 let floors: Vec<f64> = if pass == 0 {
                     norms0.iter().map(|v| 1e-10 * v).collect()
                 } else {
@@ -248,6 +254,7 @@ pub fn subspace_iteration(
                 if well_conditioned && !shrunk {
                     break;
                 }
+                polish_only = well_conditioned;
             }
             apply_csr(
                 &l,
