@@ -186,7 +186,9 @@ pub fn segment(
         let (band, fine) = rayon::join(
             || {
                 let band = compute_band(&work_positions, &work_triangles, &band_config);
-                face_topology();
+                if band.is_ok() {
+                    face_topology();
+                }
                 band
             },
             || {
@@ -196,7 +198,9 @@ pub fn segment(
                     band_config.mass,
                     &mut fine_timings,
                 );
-                face_topology();
+                if fine.is_ok() {
+                    face_topology();
+                }
                 fine
             },
         );
@@ -215,9 +219,10 @@ pub fn segment(
         "face_topology".to_string(),
         topology_time.get().copied().unwrap_or(0.0),
     ));
+    // Both branches succeeded, so one of them built it; the fallback is never taken.
     let topology = topology_cell
         .into_inner()
-        .expect("both branches build the face topology before returning");
+        .unwrap_or_else(|| FaceTopology::new(&work_triangles));
 
     let n_zero = count_zero_eigenvalues(band.eigenvalues());
     let candidates = rank_gaps(band.eigenvalues(), config.gap_rule, config.k_range)?;
