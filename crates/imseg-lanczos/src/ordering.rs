@@ -279,7 +279,9 @@ fn bfs(g: &Graph, source: usize, level: &mut [u32], queue: &mut Vec<u32>) -> usi
 /// AMD on a small subgraph (falls back to the given order if faer declines).
 fn leaf_order(g: &Graph, ids: &[u32], out: &mut [u32]) {
     let n = g.n();
-    if n < 3 {
+    if n < 3 || g.adj.len() >= u32::MAX as usize {
+        // Too small to matter, or (a degenerate split of a huge dense graph) beyond 32-bit
+        // offsets: keep the given order.
         out.copy_from_slice(ids);
         return;
     }
