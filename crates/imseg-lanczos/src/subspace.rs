@@ -226,9 +226,12 @@ pub fn subspace_iteration(
             let mut rank = q - active;
             let mut polish_only = false;
             for pass in 0..2 {
-                // Two Gram–Schmidt passes the first time; the second round only has to remove
-                // what SVQB's scaling magnified, which one pass does.
-                orth_against_passes(&m, x.mat(), sr.rb_mut(), 2 - pass);
+                // One Gram–Schmidt pass per round: the first leaves about ε·‖S‖/‖remainder‖
+                // along X, which is below 1e-12 unless the remainder shrank past 1e-4 of its
+                // norm; then a second round runs, and the pair of passes with SVQB's
+                // normalization between them is classical Gram–Schmidt twice ("twice is
+                // enough", Giraud et al. 2005).
+                orth_against_passes(&m, x.mat(), sr.rb_mut(), 1);
                 if polish_only {
                     // SVQB was well conditioned, so the pass just removed ~1e-12 along X:
                     // the columns stay M-orthonormal among themselves to that level.
