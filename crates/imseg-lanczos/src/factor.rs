@@ -70,23 +70,22 @@ impl Symbolic {
             FillOrdering::NestedDissection => true,
             FillOrdering::Auto => n >= ND_MIN_ROWS,
         };
-        let order = if nd {
-            crate::ordering::nested_dissection(&csr.indptr[..], csr.indices)
-        } else {
-            None
-        };
-        let inverse = order.as_ref().map(|order| {
-            let mut inv = vec![0usize; n];
-            for (k, &row) in order.iter().enumerate() {
-                inv[row] = k;
-            }
-            inv
-        });
-        let faer_ordering = match (&order, &inverse) {
-            (Some(order), Some(inv)) => {
+        // Elimination order and its inverse; `None` leaves the ordering to faer's AMD.
+        let perm = nd
+            .then(|| crate::ordering::nested_dissection(&csr.indptr[..], csr.indices))
+            .flatten()
+            .map(|order| {
+                let mut inv = vec![0usize; n];
+                for (k, &row) in order.iter().enumerate() {
+                    inv[row] = k;
+                }
+                (order, inv)
+            });
+        let faer_ordering = match &perm {
+            Some((order, inv)) => {
                 SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(order, inv, n))
             }
-            _ => SymmetricOrdering::Amd,
+            None => SymmetricOrdering::Amd,
         };
         let inner = factorize_symbolic_cholesky(
             sym,

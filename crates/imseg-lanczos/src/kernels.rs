@@ -143,10 +143,7 @@ pub(crate) fn apply_m(m: &MassOp<'_>, x: MatRef<'_, f64>, out: MatMut<'_, f64>) 
     match m {
         MassOp::Sparse(c, _) => apply_csr(c, x, out),
         MassOp::Identity(_) | MassOp::Diagonal(_) => {
-            let d = match m {
-                MassOp::Diagonal(d) => Some(*d),
-                _ => None,
-            };
+            let d = m.diagonal();
             out.par_row_chunks_mut(CHUNK)
                 .enumerate()
                 .for_each(|(c, mut o)| {
@@ -211,14 +208,11 @@ pub(crate) fn copy(dst: MatMut<'_, f64>, src: MatRef<'_, f64>) {
 pub(crate) fn m_norms(m: &MassOp<'_>, x: MatRef<'_, f64>) -> Vec<f64> {
     let n = x.nrows();
     let q = x.ncols();
-    let d = match m {
-        MassOp::Identity(_) => None,
-        MassOp::Diagonal(d) => Some(*d),
-        MassOp::Sparse(..) => {
-            let g = m_gram(m, x, x);
-            return (0..q).map(|j| g[(j, j)].max(0.0).sqrt()).collect();
-        }
-    };
+    if let MassOp::Sparse(..) = m {
+        let g = m_gram(m, x, x);
+        return (0..q).map(|j| g[(j, j)].max(0.0).sqrt()).collect();
+    }
+    let d = m.diagonal();
     let tot = chunk_sum(n, 1, q, |r0, len| {
         Mat::<f64>::from_fn(1, q, |_, j| {
             let xs = &col(x, j)[r0..r0 + len];
@@ -251,10 +245,7 @@ pub(crate) fn residual_norms(
     };
     match m {
         MassOp::Identity(_) | MassOp::Diagonal(_) => {
-            let d = match m {
-                MassOp::Diagonal(d) => Some(*d),
-                _ => None,
-            };
+            let d = m.diagonal();
             // Per chunk: Σ r²/m (row 0) and Σ m x² (row 1) for every column.
             let tot = chunk_sum(n, 2, q, |r0, len| {
                 let mut part = Mat::<f64>::zeros(2, q);

@@ -24,7 +24,9 @@ pub fn residuals(
     let l = Csr::new(l.view(), "L")?;
     let m = MassOp::new(mass, l.n)?;
     check_block(vectors, l.n, values.len())?;
-    Ok(residuals_mat(&l, &m, values, vectors.mat()))
+    let mut lx = Block::zeros(l.n, vectors.n_cols());
+    apply_csr(&l, vectors.mat(), lx.mat_mut());
+    Ok(residual_norms(&m, vectors.mat(), lx.mat(), values))
 }
 
 pub(crate) fn check_block(x: &Block, n: usize, k: usize) -> Result<(), EigenError> {
@@ -43,43 +45,6 @@ pub(crate) fn check_block(x: &Block, n: usize, k: usize) -> Result<(), EigenErro
         });
     }
     Ok(())
-}
-
-pub(crate) fn residuals_mat(
-    l: &Csr<'_>,
-    m: &MassOp<'_>,
-    values: &[f64],
-    x: MatRef<'_, f64>,
-) -> Vec<f64> {
-    let n = l.n;
-    let mut lx = vec![0.0; n];
-    let mut mx = vec![0.0; n];
-    (0..x.ncols())
-        .map(|j| {
-            let xj = x
-                .col(j)
-                .try_as_col_major()
-                .expect("contiguous column")
-                .as_slice();
-            l.mul_vec(xj, &mut lx);
-            m.mul_vec(xj, &mut mx);
-            let xnorm = xj
-                .iter()
-                .zip(&mx)
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                .max(0.0)
-                .sqrt();
-            let lam = values[j];
-            let r: Vec<f64> = lx.iter().zip(&mx).map(|(a, b)| a - lam * b).collect();
-            let denom = (lam.abs() + 1.0) * xnorm;
-            if denom > 0.0 {
-                m.inv_norm(&r) / denom
-            } else {
-                f64::INFINITY
-            }
-        })
-        .collect()
 }
 
 /// `max_ij |(XᵀMX − I)_ij|` for `x` #V by k: zero for an exactly M-orthonormal block.
@@ -124,8 +89,8 @@ pub(crate) fn finalize(
     copy(block.mat_mut(), x);
     rotate_in_place(block.mat_mut(), w);
     rotate_in_place(lx.mat_mut(), w);
-    let mut block = block.columns(0, keep);
-    let lx = lx.columns(0, keep);
+    block.truncate_cols(keep);
+    lx.truncate_cols(keep);
     let res = residual_norms(m, block.mat(), lx.mat(), &vals);
     normalize_signs(&mut block);
     (vals, block, res)

@@ -66,80 +66,78 @@ impl<'a> Csr<'a> {
         Ok(csr)
     }
 
-    /// Validates every row, in parallel over fixed blocks of rows; the error reported is the one
-    /// of the first offending row, as a sequential scan would find it.
+    /// Validates every row (indices in range and strictly increasing, finite values), then
+    /// the symmetry; the error reported is the one of the first offending row.
     fn check(&self, what: &str) -> Result<(), EigenError> {
-        const ROWS: usize = 8192;
-        let blocks = self.n.div_ceil(ROWS);
-        let rows = |b: usize| b * ROWS..((b + 1) * ROWS).min(self.n);
-        let first_error = |results: Vec<Result<f64, EigenError>>| {
-            let mut max_abs = 0.0f64;
-            for r in results {
-                max_abs = max_abs.max(r?);
-            }
-            Ok::<f64, EigenError>(max_abs)
-        };
-        let max_abs = first_error(
-            (0..blocks)
-                .into_par_iter()
-                .map(|b| {
-                    let mut max_abs = 0.0f64;
-                    for r in rows(b) {
-                        let row = self.row(r);
-                        for (k, &c) in row.0.iter().enumerate() {
-                            if c >= self.n {
-                                return Err(EigenError::InvalidInput(format!(
-                                    "{what}: column index {c} out of range in row r{r}"
-                                )));
-                            }
-                            if k > 0 && row.0[k - 1] >= c {
-                                return Err(EigenError::InvalidInput(format!(
-                                    "{what}: column indices of row r{r} are not strictly increasing"
-                                )));
-                            }
-                            if !row.1[k].is_finite() {
-                                return Err(EigenError::InvalidInput(format!(
-                                    "{what}: entry (r{r}, c{c}) is not finite"
-                                )));
-                            }
-                            max_abs = max_abs.max(row.1[k].abs());
-                        }
-                    }
-                    Ok(max_abs)
-                })
-                .collect(),
-        )?;
+        let max_abs = self.max_over_rows(|r| self.check_row(what, r))?;
         let tol = 1e-12 * max_abs;
-        first_error(
-            (0..blocks)
-                .into_par_iter()
-                .map(|b| {
-                    for r in rows(b) {
-                        let (cols, vals) = self.row(r);
-                        for (&c, &v) in cols.iter().zip(vals) {
-                            if c <= r {
-                                continue;
-                            }
-                            let (ccols, cvals) = self.row(c);
-                            match ccols.binary_search(&r) {
-                                Ok(k) if (cvals[k] - v).abs() <= tol => {}
-                                Ok(_) => {
-                                    return Err(EigenError::InvalidInput(format!(
-                                        "{what} is not symmetric: entries (r{r}, c{c}) and (r{c}, c{r}) differ"
-                                    )));
-                                }
-                                Err(_) => {
-                                    return Err(EigenError::InvalidInput(format!(
-                                        "{what} must use full symmetric storage: (r{r}, c{c}) is stored but (r{c}, c{r}) is not"
-                                    )));
-                                }
-                            }
-                        }
-                    }
-                    Ok(0.0)
-                })
-                .collect(),
-        )?;
+        self.max_over_rows(|r| self.check_mirrored(what, r, tol).map(|()| 0.0))?;
+        Ok(())
+    }
+
+    /// The largest `f(r)` over all rows, in parallel over fixed blocks of rows; the first error
+    /// in row order, as a sequential scan would find it.
+    fn max_over_rows(
+        &self,
+        f: impl Fn(usize) -> Result<f64, EigenError> + Sync,
+    ) -> Result<f64, EigenError> {
+        const ROWS: usize = 8192;
+        let per_block: Vec<Result<f64, EigenError>> = (0..self.n.div_ceil(ROWS))
+            .into_par_iter()
+            .map(|b| {
+                (b * ROWS..((b + 1) * ROWS).min(self.n))
+                    .try_fold(0.0f64, |acc, r| Ok(acc.max(f(r)?)))
+            })
+            .collect();
+        per_block
+            .into_iter()
+            .try_fold(0.0f64, |acc, r| Ok(acc.max(r?)))
+    }
+
+    /// Row `r`'s indices and values; returns its largest magnitude.
+    fn check_row(&self, what: &str, r: usize) -> Result<f64, EigenError> {
+        let (cols, vals) = self.row(r);
+        let mut max_abs = 0.0f64;
+        for (k, (&c, &v)) in cols.iter().zip(vals).enumerate() {
+            if c >= self.n {
+                return Err(EigenError::InvalidInput(format!(
+                    "{what}: column index {c} out of range in row r{r}"
+                )));
+            }
+            if k > 0 && cols[k - 1] >= c {
+                return Err(EigenError::InvalidInput(format!(
+                    "{what}: column indices of row r{r} are not strictly increasing"
+                )));
+            }
+            if !v.is_finite() {
+                return Err(EigenError::InvalidInput(format!(
+                    "{what}: entry (r{r}, c{c}) is not finite"
+                )));
+            }
+            max_abs = max_abs.max(v.abs());
+        }
+        Ok(max_abs)
+    }
+
+    /// Every entry of row `r` right of the diagonal has its mirror, equal within `tol`.
+    fn check_mirrored(&self, what: &str, r: usize, tol: f64) -> Result<(), EigenError> {
+        let (cols, vals) = self.row(r);
+        for (&c, &v) in cols.iter().zip(vals).filter(|(c, _)| **c > r) {
+            let (ccols, cvals) = self.row(c);
+            match ccols.binary_search(&r) {
+                Ok(k) if (cvals[k] - v).abs() <= tol => {}
+                Ok(_) => {
+                    return Err(EigenError::InvalidInput(format!(
+                        "{what} is not symmetric: entries (r{r}, c{c}) and (r{c}, c{r}) differ"
+                    )));
+                }
+                Err(_) => {
+                    return Err(EigenError::InvalidInput(format!(
+                        "{what} must use full symmetric storage: (r{r}, c{c}) is stored but (r{c}, c{r}) is not"
+                    )));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -179,6 +177,14 @@ pub(crate) enum MassOp<'a> {
 }
 
 impl<'a> MassOp<'a> {
+    /// The diagonal of a diagonal mass; `None` for the identity and for a sparse mass.
+    pub(crate) fn diagonal(&self) -> Option<&'a [f64]> {
+        match self {
+            MassOp::Diagonal(d) => Some(d),
+            MassOp::Identity(_) | MassOp::Sparse(..) => None,
+        }
+    }
+
     pub fn new(mass: &Mass<'a>, n: usize) -> Result<MassOp<'a>, EigenError> {
         match mass {
             Mass::Identity => Ok(MassOp::Identity(n)),

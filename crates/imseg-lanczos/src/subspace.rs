@@ -215,50 +215,8 @@ pub fn subspace_iteration(
                 x.mat().subcols(locked, active),
             );
             prev_cols = active;
-            // [Y, X_previous] against all of X by Gram–Schmidt, then SVQB among themselves,
-            // twice. Near convergence the new directions are tiny remainders of nearly parallel
-            // vectors: removing the parallel part by Gram–Schmidt keeps them accurate, whereas an
-            // eigendecomposition of the raw Gram matrix would square their condition and drop
-            // them. For the same reason their L-images are computed afresh afterwards, not
-            // carried through the subtraction (which would cancel to noise).
-            let mut sr = s.mat_mut().subcols_mut(active, q - active);
-            let norms0 = m_norms(&m, sr.rb());
-            let mut rank = q - active;
-            let mut polish_only = false;
-            for pass in 0..2 {
-                // One Gram–Schmidt pass per round: the first leaves about ε·‖S‖/‖remainder‖
-                // along X, which is below 1e-12 unless the remainder shrank past 1e-4 of its
-                // norm; then a second round runs, and the pair of passes with SVQB's
-                // normalization between them is classical Gram–Schmidt twice ("twice is
-                // enough", Giraud et al. 2005).
-                orth_against_passes(&m, x.mat(), sr.rb_mut(), 1);
-                if polish_only {
-                    // SVQB was well conditioned, so the pass just removed ~1e-12 along X:
-                    // the columns stay M-orthonormal among themselves to that level.
-                    break;
-                }
-                let floors: Vec<f64> = if pass == 0 {
-                    norms0.iter().map(|v| 1e-10 * v).collect()
-                } else {
-                    vec![0.0; rank]
-                };
-                // SVQB scales each remainder up by the inverse of its norm, and the rounding
-                // left along X with it: a second round is needed only when some remainder
-                // shrank below 1e-4 of its norm (orthogonality to X would degrade past 1e-12)
-                // or the Gram matrix was ill conditioned.
-                let shrunk = pass == 0
-                    && m_norms(&m, sr.rb())
-                        .iter()
-                        .zip(&norms0)
-                        .any(|(&now, &before)| now > 1e-10 * before && now < 1e-4 * before);
-                let (r, well_conditioned) = svqb(&m, sr.rb_mut(), None, &floors);
-                rank = r;
-                sr = sr.subcols_mut(0, rank);
-                if well_conditioned && !shrunk {
-                    break;
-                }
-                polish_only = well_conditioned;
-            }
+            let rank =
+                orthonormalize_against(&m, x.mat(), s.mat_mut().subcols_mut(active, q - active));
             apply_csr(
                 &l,
                 s.mat().subcols(active, rank),
@@ -272,7 +230,8 @@ pub fn subspace_iteration(
             )
         } else {
             let mut sy = s.mat_mut().subcols_mut(0, active);
-            orth_against_block(&m, x.mat().subcols(0, locked), sy.rb_mut());
+            // Classical Gram–Schmidt twice against the locked vectors (Giraud et al. 2005).
+            orth_against_passes(&m, x.mat().subcols(0, locked), sy.rb_mut(), 2);
             apply_csr(&l, sy.rb(), ls.mat_mut().subcols_mut(0, active));
             let (rank, _) = svqb(
                 &m,
@@ -325,10 +284,37 @@ pub fn subspace_iteration(
     Ok(pack(x, &vals, &res, nev, config.tol, stats))
 }
 
-/// `S ← S − V (VᵀMS)` twice (classical Gram–Schmidt needs two passes, Giraud et al. 2005).
-/// `v` must be M-orthonormal.
-fn orth_against_block(m: &MassOp<'_>, v: MatRef<'_, f64>, s: MatMut<'_, f64>) {
-    orth_against_passes(m, v, s, 2);
+/// M-orthonormalizes the new directions `s` ([Y, X_previous]) against the M-orthonormal `x`
+/// and among themselves, in place; returns their rank r (the first r columns are the result).
+///
+/// Gram–Schmidt against `x`, then SVQB. Near convergence the new directions are tiny remainders
+/// of nearly parallel vectors: removing the parallel part by Gram–Schmidt keeps them accurate,
+/// whereas an eigendecomposition of the raw Gram matrix would square their condition and drop
+/// them (for the same reason the caller computes their L-images afresh). One Gram–Schmidt pass
+/// leaves about ε·‖s‖/‖remainder‖ along `x`, below 1e-12 unless a remainder shrank past 1e-4
+/// of its norm; SVQB scales that rounding up with the remainder, so then a second pass follows,
+/// and the two passes with SVQB's normalization between them are classical Gram–Schmidt twice
+/// ("twice is enough", Giraud et al. 2005). The second pass moves the columns by ~1e-12 only,
+/// so they stay M-orthonormal among themselves unless the first SVQB was ill conditioned, in
+/// which case SVQB runs once more.
+fn orthonormalize_against(m: &MassOp<'_>, x: MatRef<'_, f64>, mut s: MatMut<'_, f64>) -> usize {
+    let norms0 = m_norms(m, s.rb());
+    orth_against_passes(m, x, s.rb_mut(), 1);
+    let shrunk = m_norms(m, s.rb())
+        .iter()
+        .zip(&norms0)
+        .any(|(&now, &before)| now > 1e-10 * before && now < 1e-4 * before);
+    let floors: Vec<f64> = norms0.iter().map(|v| 1e-10 * v).collect();
+    let (rank, well_conditioned) = svqb(m, s.rb_mut(), None, &floors);
+    if well_conditioned && !shrunk {
+        return rank;
+    }
+    let mut s = s.subcols_mut(0, rank);
+    orth_against_passes(m, x, s.rb_mut(), 1);
+    if well_conditioned {
+        return rank;
+    }
+    svqb(m, s, None, &vec![0.0; rank]).0
 }
 
 /// `passes` rounds of `S ← S − V (VᵀMS)`.

@@ -215,10 +215,7 @@ pub fn segment(
         face_topology();
         (band, None)
     };
-    timings.0.push((
-        "face_topology".to_string(),
-        topology_time.get().copied().unwrap_or(0.0),
-    ));
+    timings.record("face_topology", topology_time.get().copied().unwrap_or(0.0));
     // Both branches succeeded, so one of them built it; the fallback is never taken.
     let topology = topology_cell
         .into_inner()

@@ -11,8 +11,12 @@ pub struct Timings(pub Vec<(String, f64)>);
 impl Timings {
     /// Records the time since `start` under `stage`.
     pub fn push(&mut self, stage: &str, start: Instant) {
-        self.0
-            .push((stage.to_string(), start.elapsed().as_secs_f64()));
+        self.record(stage, start.elapsed().as_secs_f64());
+    }
+
+    /// Records `seconds` under `stage` (a time measured elsewhere, e.g. on another thread).
+    pub fn record(&mut self, stage: &str, seconds: f64) {
+        self.0.push((stage.to_string(), seconds));
     }
 
     /// Appends another stage list (e.g. a sub-stage's timings).
@@ -28,11 +32,5 @@ impl Timings {
             .filter(|(s, _)| s == stage)
             .map(|(_, t)| t)
             .sum()
-    }
-
-    /// Total of all stages.
-    #[must_use]
-    pub fn total(&self) -> f64 {
-        self.0.iter().map(|(_, t)| t).sum()
     }
 }
