@@ -4,8 +4,8 @@
 //! factorization of the fine `L − σM` finish the job.
 //!
 //! Iteration: `Y ← (L − σM)⁻¹ M X_active`, M-orthogonalize `Y` against the locked vectors,
-//! Rayleigh–Ritz with `L` on `Y` (or on `[Y, X_active, X_previous]`, accelerated), lock the
-//! leading pairs whose residual meets the tolerance. Eigenvector `i` converges like
+//! Rayleigh–Ritz with `L` on `Y` (or on `[X_active, P, Y]`, accelerated, P the previous
+//! update directions), lock the leading pairs whose residual meets the tolerance. Eigenvector `i` converges like
 //! `((λ_i − σ)/(λ_{p+1} − σ))^k` for a block of `p` vectors, which is why guard vectors
 //! (`p > nev`) pay off.
 //!
@@ -22,7 +22,7 @@
 //! 2011), ch. 5 (subspace iteration, locking); K.-J. Bathe, E. L. Wilson, "Large eigenvalue
 //! problems in dynamic analysis", J. Eng. Mech. 98 (1972) — the generalized (`L`, `M`) form;
 //! A. V. Knyazev, "Toward the optimal preconditioned eigensolver: LOBPCG", SIAM J. Sci. Comput.
-//! 23 (2001) — the accelerated search space `[X, T X, X_previous]`; A. Stathopoulos, K. Wu, "A
+//! 23 (2001) — the accelerated search space `[X, P, T X]`; A. Stathopoulos, K. Wu, "A
 //! block orthogonalization procedure with constant synchronization requirements", SIAM J. Sci.
 //! Comput. 23 (2002) — SVQB, the orthonormalization inside the Rayleigh–Ritz step.
 
@@ -51,8 +51,9 @@ pub struct SubspaceConfig {
     pub max_iterations: usize,
     /// Seed of the random vectors that replace linearly dependent columns; default `0x5eed`.
     pub seed: u64,
-    /// Rayleigh–Ritz over `[(L − σM)⁻¹ M X, X, X_previous]` (up to 3p vectors, the LOBPCG search
-    /// space with the shift-invert operator as preconditioner) instead of the new block alone.
+    /// Rayleigh–Ritz over `[X, P, (L − σM)⁻¹ M X]` (P: the previous update directions; up to
+    /// 3p vectors, the LOBPCG search space with the shift-invert operator as preconditioner)
+    /// instead of the new block alone.
     /// Same number of solves per step, fewer steps, Gram matrices up to nine times larger;
     /// after the first step that fails to halve the residual the iteration continues with plain
     /// steps. Default `true`.
@@ -120,33 +121,37 @@ pub fn subspace_iteration(
     };
     let floor = stats.residual_floor;
 
-    // Buffers for the whole solve: Ritz vectors and their L-images, the search space and its
-    // L-images, and (accelerated) the previous iterate. `Block`s rather than `Mat::zeros`: a
-    // zeroed `Vec` comes from the allocator as untouched pages, so the gigabyte of buffers at
-    // 1M vertices is not written twice.
-    let width = if config.accelerate { 3 * p } else { p };
-    let mut x = Block::zeros(n, p);
-    let mut lx = Block::zeros(n, p);
+    // One search-space buffer `s` for the whole solve, columns [X_locked | X_active | P | Y]:
+    // the p Ritz vectors X first, then (accelerated) the previous update directions P, then the
+    // new block Y; `ls` holds L·X in the same columns and the L-images of the orthogonalized
+    // new directions after them. Keeping X inside the search space means the Rayleigh–Ritz
+    // rotation writes the new X (and P) in place, with no copies in or out. `Block`s rather
+    // than `Mat::zeros`: a zeroed `Vec` comes from the allocator as untouched pages, so the
+    // gigabyte of buffers at 1M vertices is not written twice.
+    let width = if config.accelerate { 3 * p } else { 2 * p };
     let mut s = Block::zeros(n, width);
     let mut ls = Block::zeros(n, width);
-    let mut prev = Block::zeros(if config.accelerate { n } else { 0 }, p);
-    let mut prev_cols = 0;
+    let mut p_cols = 0;
 
     // M-orthonormalize the start block and take its Ritz pairs. SVQB drops dependent columns;
     // then the Gram–Schmidt path refills them with random vectors.
-    copy(x.mat_mut(), x0.mat());
-    let norms0 = m_norms(&m, x.mat());
+    copy(s.mat_mut().subcols_mut(0, p), x0.mat());
+    let norms0 = m_norms(&m, x0.mat());
     let floors: Vec<f64> = norms0.iter().map(|v| 1e-10 * v).collect();
-    let (rank, _) = svqb(&m, x.mat_mut(), None, &floors);
+    let (rank, _) = svqb(&m, s.mat_mut().subcols_mut(0, p), None, &floors, None);
     if rank < p {
         let mut w = x0.mat().to_owned();
         let empty = Mat::<f64>::zeros(n, 0);
         orthonormalize_block(&m, empty.as_ref(), &mut w, &norms0, &mut rng);
-        copy(x.mat_mut(), w.as_ref());
+        copy(s.mat_mut().subcols_mut(0, p), w.as_ref());
     }
-    apply_csr(&l, x.mat(), lx.mat_mut());
-    let mut vals = rayleigh_ritz_orthonormal(x.mat_mut(), lx.mat_mut(), p);
-    let mut res = residual_norms(&m, x.mat(), lx.mat(), &vals);
+    apply_csr(&l, s.mat().subcols(0, p), ls.mat_mut().subcols_mut(0, p));
+    let mut vals = rayleigh_ritz_orthonormal(
+        s.mat_mut().subcols_mut(0, p),
+        ls.mat_mut().subcols_mut(0, p),
+        p,
+    );
+    let mut res = residual_norms(&m, s.mat().subcols(0, p), ls.mat().subcols(0, p), &vals);
     stats.residual_history.push(max_wanted(&res, nev));
     // The enlarged search space holds nearly parallel directions; once the residual is down to
     // the accuracy of the solves (about ε·κ(L − σM)), it stops helping and its rounding can
@@ -158,14 +163,14 @@ pub fn subspace_iteration(
         if locked >= nev || stats.iterations >= config.max_iterations {
             // The carried L-images drift by rounding over the rotations: the verdict on the
             // wanted pairs comes from fresh products.
-            refresh(&l, &m, &x, &mut lx, &vals, &mut res, nev);
+            refresh(&l, &m, &s, &mut ls, &vals, &mut res, nev);
             locked = count_accepted(&res, &vals, config.tol, floor).min(p);
         }
         if locked >= nev {
             break;
         }
         if stats.iterations >= config.max_iterations {
-            let partial = pack(x, &vals, &res, nev, config.tol, stats);
+            let partial = pack(s, &vals, &res, nev, config.tol, stats);
             return Err(EigenError::NotConverged {
                 nev,
                 n_converged: partial.n_converged,
@@ -175,100 +180,105 @@ pub fn subspace_iteration(
         }
         let active = p - locked;
 
-        // Inverse iteration on the active (unlocked) columns only: Y = A⁻¹ M X_active, placed
-        // after X_active in the search space when accelerating ([X_active, Y, X_previous]).
-        // The first step is plain: the prolongated start carries large high-frequency errors
-        // that a search space containing it would mix back into the Ritz vectors.
+        // Inverse iteration on the active (unlocked) columns only: Y = A⁻¹ M X_active, after
+        // P when accelerating. The first step is plain: the prolongated start carries large
+        // high-frequency errors that a search space containing it would mix back into the
+        // Ritz vectors.
         let accelerate = config.accelerate && !stalled && stats.iterations > 0;
-        let y0 = if accelerate { active } else { 0 };
-        apply_m(
-            &m,
-            x.mat().subcols(locked, active),
-            s.mat_mut().subcols_mut(y0, active),
-        );
-        factorization.solve_mat_in_place(s.mat_mut().subcols_mut(y0, active));
+        if !accelerate {
+            p_cols = 0;
+        }
+        let y0 = p + p_cols;
+        {
+            let (xs, mut rest) = s.mat_mut().split_at_col_mut(y0);
+            let mut y = rest.rb_mut().subcols_mut(0, active);
+            apply_m(&m, xs.rb().subcols(locked, active), y.rb_mut());
+            factorization.solve_mat_in_place(y);
+        }
         stats.iterations += 1;
         stats.block_solves += 1;
         stats.operator_applications += active;
         let mut theta = if accelerate {
-            // The Ritz vectors over [X_active, Y, X_previous] are at least as good as over Y
-            // alone, and the previous iterate adds CG-like momentum (Knyazev 2001). It is kept
-            // across locking: its locked directions are removed by the orthogonalization.
-            copy(
-                s.mat_mut().subcols_mut(0, active),
-                x.mat().subcols(locked, active),
-            );
-            copy(
-                ls.mat_mut().subcols_mut(0, active),
-                lx.mat().subcols(locked, active),
-            );
-            let mut q = 2 * active;
-            if prev_cols > 0 {
-                copy(
-                    s.mat_mut().subcols_mut(q, prev_cols),
-                    prev.mat().subcols(0, prev_cols),
-                );
-                q += prev_cols;
-            }
-            copy(
-                prev.mat_mut().subcols_mut(0, active),
-                x.mat().subcols(locked, active),
-            );
-            prev_cols = active;
-            let rank =
-                orthonormalize_against(&m, x.mat(), s.mat_mut().subcols_mut(active, q - active));
+            // The Ritz vectors over [X_active, P, Y] are at least as good as over Y alone, and
+            // the update directions P add CG-like momentum (Knyazev 2001). P is kept across
+            // locking: its locked directions are removed by the orthogonalization.
+            let rank = orthonormalize_against(&m, s.mat_mut().subcols_mut(0, y0 + active), p);
             apply_csr(
                 &l,
-                s.mat().subcols(active, rank),
-                ls.mat_mut().subcols_mut(active, rank),
+                s.mat().subcols(p, rank),
+                ls.mat_mut().subcols_mut(p, rank),
             );
-            rayleigh_ritz_known_head(
-                s.mat_mut().subcols_mut(0, active + rank),
-                ls.mat_mut().subcols_mut(0, active + rank),
+            let q = active + rank;
+            let (theta, u) = ritz_known_head(
+                s.mat().subcols(locked, q),
+                ls.mat().subcols(locked, q),
                 &vals[locked..],
                 active,
-            )
+            );
+            // X_new = [X_active, D]·U and P_new = D·U_D (its part along the new directions D),
+            // written in place into the X and P columns.
+            p_cols = active.min(rank);
+            let r = theta.len();
+            let w = Mat::<f64>::from_fn(q, r + p_cols, |i, j| {
+                if j < r {
+                    u[(i, j)]
+                } else if i >= active {
+                    u[(i, j - r)]
+                } else {
+                    0.0
+                }
+            });
+            rotate_in_place(s.mat_mut().subcols_mut(locked, q), w.as_ref());
+            rotate_in_place(ls.mat_mut().subcols_mut(locked, q), u.as_ref());
+            theta
         } else {
-            let mut sy = s.mat_mut().subcols_mut(0, active);
+            let (xs, mut ys) = s.mat_mut().split_at_col_mut(p);
+            let (lxs, mut lys) = ls.mat_mut().split_at_col_mut(p);
+            let mut sy = ys.rb_mut().subcols_mut(0, active);
             // Classical Gram–Schmidt twice against the locked vectors (Giraud et al. 2005).
-            orth_against_passes(&m, x.mat().subcols(0, locked), sy.rb_mut(), 2);
-            apply_csr(&l, sy.rb(), ls.mat_mut().subcols_mut(0, active));
+            orth_against_passes(&m, xs.rb().subcols(0, locked), sy.rb_mut(), 2);
+            apply_csr(&l, sy.rb(), lys.rb_mut().subcols_mut(0, active));
             let (rank, _) = svqb(
                 &m,
                 sy.rb_mut(),
-                Some(ls.mat_mut().subcols_mut(0, active)),
+                Some(lys.rb_mut().subcols_mut(0, active)),
                 &vec![0.0; active],
+                None,
             );
-            rayleigh_ritz_orthonormal(
-                s.mat_mut().subcols_mut(0, rank),
-                ls.mat_mut().subcols_mut(0, rank),
+            let theta = rayleigh_ritz_orthonormal(
+                ys.rb_mut().subcols_mut(0, rank),
+                lys.rb_mut().subcols_mut(0, rank),
                 active,
-            )
+            );
+            let r = theta.len();
+            let mut xs = xs;
+            let mut lxs = lxs;
+            copy(xs.rb_mut().subcols_mut(locked, r), ys.rb().subcols(0, r));
+            copy(lxs.rb_mut().subcols_mut(locked, r), lys.rb().subcols(0, r));
+            theta
         };
-        let r = theta.len();
-        copy(x.mat_mut().subcols_mut(locked, r), s.mat().subcols(0, r));
-        copy(lx.mat_mut().subcols_mut(locked, r), ls.mat().subcols(0, r));
-        if r < active {
+        if theta.len() < active {
             // The search space lost rank (a degenerate start or a solve at rounding level):
             // random columns M-orthogonal to the rest, then Rayleigh–Ritz of the active block.
-            refill(&l, &m, &mut x, &mut lx, locked, r, &mut rng);
+            refill(&l, &m, &mut s, &mut ls, p, locked + theta.len(), &mut rng);
+            p_cols = 0;
             theta = rayleigh_ritz_orthonormal(
-                x.mat_mut().subcols_mut(locked, active),
-                lx.mat_mut().subcols_mut(locked, active),
+                s.mat_mut().subcols_mut(locked, active),
+                ls.mat_mut().subcols_mut(locked, active),
                 active,
             );
         }
         let res_a = residual_norms(
             &m,
-            x.mat().subcols(locked, theta.len()),
-            lx.mat().subcols(locked, theta.len()),
+            s.mat().subcols(locked, theta.len()),
+            ls.mat().subcols(locked, theta.len()),
             &theta,
         );
         vals.truncate(locked);
         vals.extend_from_slice(&theta);
         res.truncate(locked);
         res.extend_from_slice(&res_a);
-        sort_pairs(&mut vals, &mut res, &mut x, &mut lx);
+        sort_pairs(&mut vals, &mut res, &mut s, &mut ls);
 
         let now = max_wanted(&res, nev);
         let before = stats
@@ -281,40 +291,47 @@ pub fn subspace_iteration(
         }
         stats.residual_history.push(now);
     }
-    Ok(pack(x, &vals, &res, nev, config.tol, stats))
+    Ok(pack(s, &vals, &res, nev, config.tol, stats))
 }
 
-/// M-orthonormalizes the new directions `s` ([Y, X_previous]) against the M-orthonormal `x`
-/// and among themselves, in place; returns their rank r (the first r columns are the result).
+/// M-orthonormalizes the new directions `D = s[:, p..]` against the M-orthonormal `X =
+/// s[:, ..p]` and among themselves, in place; returns their rank r (the first r columns of D
+/// are the result).
 ///
-/// Gram–Schmidt against `x`, then SVQB. Near convergence the new directions are tiny remainders
+/// Gram–Schmidt against `X`, then SVQB. Near convergence the new directions are tiny remainders
 /// of nearly parallel vectors: removing the parallel part by Gram–Schmidt keeps them accurate,
 /// whereas an eigendecomposition of the raw Gram matrix would square their condition and drop
 /// them (for the same reason the caller computes their L-images afresh). One Gram–Schmidt pass
-/// leaves about ε·‖s‖/‖remainder‖ along `x`, below 1e-12 unless a remainder shrank past 1e-4
+/// leaves about ε·‖d‖/‖remainder‖ along `X`, below 1e-12 unless a remainder shrank past 1e-4
 /// of its norm; SVQB scales that rounding up with the remainder, so then a second pass follows,
 /// and the two passes with SVQB's normalization between them are classical Gram–Schmidt twice
 /// ("twice is enough", Giraud et al. 2005). The second pass moves the columns by ~1e-12 only,
 /// so they stay M-orthonormal among themselves unless the first SVQB was ill conditioned, in
-/// which case SVQB runs once more.
-fn orthonormalize_against(m: &MassOp<'_>, x: MatRef<'_, f64>, mut s: MatMut<'_, f64>) -> usize {
-    let norms0 = m_norms(m, s.rb());
-    orth_against_passes(m, x, s.rb_mut(), 1);
-    let shrunk = m_norms(m, s.rb())
-        .iter()
-        .zip(&norms0)
-        .any(|(&now, &before)| now > 1e-10 * before && now < 1e-4 * before);
+/// which case SVQB runs once more. `[X D]ᵀ M D` comes from one pass over the block (X's
+/// coefficients and D's norms), and D's Gram matrix after the subtraction serves both the
+/// shrink test and the first SVQB.
+fn orthonormalize_against(m: &MassOp<'_>, s: MatMut<'_, f64>, p: usize) -> usize {
+    let w = s.ncols() - p;
+    let g = m_gram(m, s.rb(), s.rb().subcols(p, w));
+    let norms0: Vec<f64> = (0..w).map(|j| g[(p + j, j)].max(0.0).sqrt()).collect();
+    let (x, mut d) = s.split_at_col_mut(p);
+    sub_mul(d.rb_mut(), x.rb(), g.as_ref().subrows(0, p));
+    let g2 = m_gram(m, d.rb(), d.rb());
+    let shrunk = norms0.iter().enumerate().any(|(j, &before)| {
+        let now = g2[(j, j)].max(0.0).sqrt();
+        now > 1e-10 * before && now < 1e-4 * before
+    });
     let floors: Vec<f64> = norms0.iter().map(|v| 1e-10 * v).collect();
-    let (rank, well_conditioned) = svqb(m, s.rb_mut(), None, &floors);
+    let (rank, well_conditioned) = svqb(m, d.rb_mut(), None, &floors, Some(g2));
     if well_conditioned && !shrunk {
         return rank;
     }
-    let mut s = s.subcols_mut(0, rank);
-    orth_against_passes(m, x, s.rb_mut(), 1);
+    let mut d = d.subcols_mut(0, rank);
+    orth_against_passes(m, x.rb(), d.rb_mut(), 1);
     if well_conditioned {
         return rank;
     }
-    svqb(m, s, None, &vec![0.0; rank]).0
+    svqb(m, d, None, &vec![0.0; rank], None).0
 }
 
 /// `passes` rounds of `S ← S − V (VᵀMS)`.
@@ -334,19 +351,20 @@ fn orth_against_passes(m: &MassOp<'_>, v: MatRef<'_, f64>, mut s: MatMut<'_, f64
 /// columns of `s` are then M-orthonormal. An ill-conditioned Gram matrix gets a second pass over
 /// the rotated block (then well conditioned), so the result is orthonormal to rounding. The flag
 /// says whether the first Gram matrix was well conditioned (smallest kept eigenvalue above
-/// `1e-8` of the largest).
+/// `1e-8` of the largest). `gram`, when given, is the caller's `sᵀMs` for the first pass.
 fn svqb(
     m: &MassOp<'_>,
     mut s: MatMut<'_, f64>,
     mut ls: Option<MatMut<'_, f64>>,
     floors: &[f64],
+    mut gram: Option<Mat<f64>>,
 ) -> (usize, bool) {
     let mut rank = s.ncols();
     let mut first_well_conditioned = true;
     for pass in 0..2 {
         let q = rank;
         let mut sv = s.rb_mut().subcols_mut(0, q);
-        let g = m_gram(m, sv.rb(), sv.rb());
+        let g = gram.take().unwrap_or_else(|| m_gram(m, sv.rb(), sv.rb()));
         let d: Vec<f64> = (0..q)
             .map(|j| {
                 let gjj = g[(j, j)];
@@ -393,17 +411,19 @@ fn rayleigh_ritz_orthonormal(s: MatMut<'_, f64>, ls: MatMut<'_, f64>, keep: usiz
     ritz_rotate(k.as_ref(), s, ls, keep)
 }
 
-/// [`rayleigh_ritz_orthonormal`] for `s = [X_a, R]` whose first `theta.len()` columns are Ritz
-/// vectors with values `theta`: that block of `sᵀ L s` is `diag(theta)` (to rounding), so only
-/// the columns against `R` are formed, a third less work than the full Gram matrix.
-fn rayleigh_ritz_known_head(
-    s: MatMut<'_, f64>,
-    ls: MatMut<'_, f64>,
+/// The Rayleigh–Ritz of an M-orthonormal `s = [X_a, R]` with `ls = L·s`, whose first
+/// `theta.len()` columns are Ritz vectors with values `theta`: that block of `sᵀ L s` is
+/// `diag(theta)` (to rounding), so only the columns against `R` are formed, a third less work
+/// than the full Gram matrix. Returns the lowest `min(keep, q)` Ritz values and their
+/// coefficients `U` (q by that many), for the caller to rotate with.
+fn ritz_known_head(
+    s: MatRef<'_, f64>,
+    ls: MatRef<'_, f64>,
     theta: &[f64],
     keep: usize,
-) -> Vec<f64> {
+) -> (Vec<f64>, Mat<f64>) {
     let (q, a) = (s.ncols(), theta.len());
-    let tail = gram(s.rb(), ls.rb().subcols(a, q - a));
+    let tail = gram(s, ls.subcols(a, q - a));
     let k = Mat::<f64>::from_fn(q, q, |i, j| match (i < a, j < a) {
         (true, true) => {
             if i == j {
@@ -415,7 +435,9 @@ fn rayleigh_ritz_known_head(
         (_, false) => tail[(i, j - a)],
         (false, true) => tail[(j, i - a)],
     });
-    ritz_rotate(k.as_ref(), s, ls, keep)
+    let (vals, u) = sym_eig(k.as_ref());
+    let r = keep.min(q);
+    (vals[..r].to_vec(), u.as_ref().subcols(0, r).to_owned())
 }
 
 /// Eigen-decomposes the projected `k = sᵀ L s` and rotates `s` and `ls` onto its lowest
@@ -434,20 +456,19 @@ fn ritz_rotate(
     vals[..r].to_vec()
 }
 
-/// Replaces columns `start + have .. p` of `x` by random vectors M-orthonormal to columns
-/// `0 .. start + have` and among themselves, with fresh L-images.
+/// Replaces columns `keep .. p` of `x` by random vectors M-orthonormal to columns `0 .. keep`
+/// and among themselves, with fresh L-images in `lx`.
 fn refill(
     l: &Csr<'_>,
     m: &MassOp<'_>,
     x: &mut Block,
     lx: &mut Block,
-    start: usize,
-    have: usize,
+    p: usize,
+    keep: usize,
     rng: &mut ChaCha8Rng,
 ) {
     let n = x.n_rows();
-    let keep = start + have;
-    let missing = x.n_cols() - keep;
+    let missing = p - keep;
     if missing == 0 {
         return;
     }
@@ -467,8 +488,9 @@ fn refill(
     );
 }
 
-/// Sorts the pairs ascending by value (stable), permuting the columns of `x` and `lx` alike.
-/// Locked pairs usually stay first, so this is almost always the identity and copies nothing.
+/// Sorts the pairs ascending by value (stable), permuting the leading `vals.len()` columns of
+/// `x` and `lx` alike. Locked pairs usually stay first, so this is almost always the identity
+/// and copies nothing.
 fn sort_pairs(vals: &mut Vec<f64>, res: &mut Vec<f64>, x: &mut Block, lx: &mut Block) {
     let mut order: Vec<usize> = (0..vals.len()).collect();
     order.sort_by(|&a, &b| vals[a].total_cmp(&vals[b]));
@@ -477,8 +499,8 @@ fn sort_pairs(vals: &mut Vec<f64>, res: &mut Vec<f64>, x: &mut Block, lx: &mut B
     }
     *vals = order.iter().map(|&o| vals[o]).collect();
     *res = order.iter().map(|&o| res[o]).collect();
-    let xs = x.clone();
-    let lxs = lx.clone();
+    let xs = x.columns(0, order.len());
+    let lxs = lx.columns(0, order.len());
     for (dst, &src) in order.iter().enumerate() {
         x.col_mut(dst).copy_from_slice(xs.col(src));
         lx.col_mut(dst).copy_from_slice(lxs.col(src));
