@@ -36,6 +36,18 @@ pub(crate) struct Counters {
     pub(crate) max_error: f64,
 }
 
+impl Counters {
+    /// Adds another sequence's counts (the largest error is the larger of the two).
+    pub(crate) fn add(&mut self, o: &Counters) {
+        self.collapses += o.collapses;
+        self.rejected_link += o.rejected_link;
+        self.rejected_flip += o.rejected_flip;
+        self.rejected_quality += o.rejected_quality;
+        self.rejected_boundary += o.rejected_boundary;
+        self.max_error = self.max_error.max(o.max_error);
+    }
+}
+
 /// A compacted state of the collapse sequence.
 #[derive(Debug, Clone)]
 pub(crate) struct Snapshot {
@@ -48,9 +60,76 @@ pub(crate) struct Snapshot {
 
 /// Geometry of one vertex of the mutable mesh.
 #[derive(Debug, Clone, Copy)]
-struct Vert {
-    pos: [f64; 3],
-    quadric: Quadric,
+pub(crate) struct Vert {
+    pub(crate) pos: [f64; 3],
+    pub(crate) quadric: Quadric,
+}
+
+/// The compacted state of a collapser (see [`Collapser::into_state`]).
+pub(crate) struct State {
+    pub(crate) verts: Vec<Vert>,
+    /// The collapser's index of each alive vertex (the order of `verts`).
+    pub(crate) vertex_origin: Vec<u32>,
+    pub(crate) faces: Vec<[u32; 3]>,
+    /// The collapser's index of each alive face.
+    pub(crate) face_origin: Vec<u32>,
+    pub(crate) boundary: Vec<bool>,
+    pub(crate) representative: Vec<u32>,
+    pub(crate) counters: Counters,
+}
+
+/// Area-weighted face quadrics summed at the vertices, plus the boundary constraint planes.
+pub(crate) fn vertex_quadrics(
+    triangles: &[[u32; 3]],
+    positions: &[[f64; 3]],
+    topo: &Topology,
+    config: &DecimateConfig,
+) -> Vec<Quadric> {
+    let n = positions.len();
+    // Area-weighted face planes: weight = area, so Q/W is an area-averaged squared distance.
+    let face_quadrics: Vec<Quadric> = triangles
+        .par_iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| positions[v as usize]);
+            let nrm = area_normal(a, b, c);
+            let len = norm2(nrm).sqrt();
+            if len > 0.0 {
+                let unit = nrm.map(|x| x / len);
+                Quadric::plane(unit, a, 0.5 * len, true)
+            } else {
+                Quadric::default()
+            }
+        })
+        .collect();
+    let mut quadric: Vec<Quadric> = (0..n)
+        .into_par_iter()
+        .map(|v| {
+            let mut q = Quadric::default();
+            for &f in topo.vertex_faces.of(v) {
+                q.add_assign(&face_quadrics[f as usize]);
+            }
+            q
+        })
+        .collect();
+    // Boundary edges get a plane through the edge, perpendicular to its face, weighted
+    // boundary_weight · |e|², so moving a boundary vertex off the boundary curve costs.
+    if config.boundary_weight > 0.0 {
+        for &(a, b, f) in &topo.boundary_edges {
+            let [p0, p1, p2] = triangles[f as usize].map(|v| positions[v as usize]);
+            let nf = area_normal(p0, p1, p2);
+            let pa = positions[a as usize];
+            let e = sub(positions[b as usize], pa);
+            let m = crate::geometry::cross(e, nf);
+            let len = norm2(m).sqrt();
+            if len > 0.0 {
+                let unit = m.map(|x| x / len);
+                let q = Quadric::plane(unit, pa, config.boundary_weight * norm2(e), false);
+                quadric[a as usize].add_assign(&q);
+                quadric[b as usize].add_assign(&q);
+            }
+        }
+    }
+    quadric
 }
 
 /// Why an edge cannot be collapsed now.
@@ -72,6 +151,8 @@ pub(crate) struct Collapser<'c> {
     vertex_faces: Vec<Vec<u32>>,
     vertex_alive: Vec<bool>,
     boundary: Vec<bool>,
+    /// Vertices that never move (empty: none); see [`Collapser::from_state`].
+    locked: Vec<bool>,
     /// Collapse counter at the last change of each vertex (heap entries pushed earlier are
     /// stale).
     modified: Vec<u32>,
@@ -94,67 +175,47 @@ impl<'c> Collapser<'c> {
         topo: &Topology,
         config: &'c DecimateConfig,
     ) -> Self {
-        let n = positions.len();
-        // Area-weighted face planes: weight = area, so Q/W is an area-averaged squared
-        // distance.
-        let face_quadrics: Vec<Quadric> = triangles
-            .par_iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|v| positions[v as usize]);
-                let nrm = area_normal(a, b, c);
-                let len = norm2(nrm).sqrt();
-                if len > 0.0 {
-                    let unit = nrm.map(|x| x / len);
-                    Quadric::plane(unit, a, 0.5 * len, true)
-                } else {
-                    Quadric::default()
-                }
-            })
+        let quadrics = vertex_quadrics(triangles, positions, topo, config);
+        let verts = positions
+            .iter()
+            .zip(quadrics)
+            .map(|(&pos, quadric)| Vert { pos, quadric })
             .collect();
-        let mut quadric: Vec<Quadric> = (0..n)
-            .into_par_iter()
-            .map(|v| {
-                let mut q = Quadric::default();
-                for &f in topo.vertex_faces.of(v) {
-                    q.add_assign(&face_quadrics[f as usize]);
-                }
-                q
-            })
-            .collect();
-        // Boundary edges get a plane through the edge, perpendicular to its face, weighted
-        // boundary_weight · |e|², so moving a boundary vertex off the boundary curve costs.
-        if config.boundary_weight > 0.0 {
-            for &(a, b, f) in &topo.boundary_edges {
-                let [p0, p1, p2] = triangles[f as usize].map(|v| positions[v as usize]);
-                let nf = area_normal(p0, p1, p2);
-                let pa = positions[a as usize];
-                let e = sub(positions[b as usize], pa);
-                let m = crate::geometry::cross(e, nf);
-                let len = norm2(m).sqrt();
-                if len > 0.0 {
-                    let unit = m.map(|x| x / len);
-                    let q = Quadric::plane(unit, pa, config.boundary_weight * norm2(e), false);
-                    quadric[a as usize].add_assign(&q);
-                    quadric[b as usize].add_assign(&q);
-                }
-            }
-        }
+        Self::from_state(
+            triangles.to_vec(),
+            verts,
+            topo.boundary_vertex.clone(),
+            Vec::new(),
+            config,
+        )
+    }
+
+    /// A collapser over `faces` (every vertex in some face) with the given vertex records and
+    /// boundary flags. Vertices flagged in `locked` (empty = none) never move: no edge touching
+    /// one is collapsed, so a part of a larger mesh can be decimated on its own when the
+    /// vertices it shares with the rest are locked.
+    pub(crate) fn from_state(
+        faces: Vec<[u32; 3]>,
+        verts: Vec<Vert>,
+        boundary: Vec<bool>,
+        locked: Vec<bool>,
+        config: &'c DecimateConfig,
+    ) -> Self {
+        let n = verts.len();
+        let incidence = crate::topology::VertexFaces::new(n, &faces);
         let vertex_faces: Vec<Vec<u32>> = (0..n)
             .into_par_iter()
-            .map(|v| topo.vertex_faces.of(v).to_vec())
+            .map(|v| incidence.of(v).to_vec())
             .collect();
         let mut c = Self {
             config,
-            verts: positions
-                .iter()
-                .zip(quadric)
-                .map(|(&pos, quadric)| Vert { pos, quadric })
-                .collect(),
-            faces: triangles.to_vec(),
-            face_alive: vec![true; triangles.len()],
+            verts,
+            face_alive: vec![true; faces.len()],
+            faces,
             vertex_faces,
             vertex_alive: vec![true; n],
-            boundary: topo.boundary_vertex.clone(),
+            boundary,
+            locked,
             modified: vec![0; n],
             clock: 0,
             parent: (0..n as u32).collect(),
@@ -166,6 +227,40 @@ impl<'c> Collapser<'c> {
         };
         c.push_all_edges();
         c
+    }
+
+    fn is_locked(&self, v: u32) -> bool {
+        !self.locked.is_empty() && self.locked[v as usize]
+    }
+
+    /// The alive vertices' records, faces and boundary flags, compacted in increasing order,
+    /// with each vertex's alive representative (as an index into the compacted vertices) —
+    /// what a later collapser continues from.
+    pub(crate) fn into_state(self) -> State {
+        let snap = self.snapshot();
+        let n = self.verts.len();
+        let mut verts = Vec::with_capacity(self.n_alive);
+        let mut boundary = Vec::with_capacity(self.n_alive);
+        let mut vertex_origin = Vec::with_capacity(self.n_alive);
+        for v in 0..n {
+            if self.vertex_alive[v] {
+                verts.push(self.verts[v]);
+                boundary.push(self.boundary[v]);
+                vertex_origin.push(v as u32);
+            }
+        }
+        let face_origin = (0..self.faces.len() as u32)
+            .filter(|&f| self.face_alive[f as usize])
+            .collect();
+        State {
+            verts,
+            vertex_origin,
+            faces: snap.triangles,
+            face_origin,
+            boundary,
+            representative: snap.representative,
+            counters: snap.counters,
+        }
     }
 
     /// Number of vertices still alive.
@@ -210,9 +305,12 @@ impl<'c> Collapser<'c> {
                 let v = v as u32;
                 let faces = &self.vertex_faces[v as usize];
                 let mut out = Vec::new();
-                if self.vertex_alive[v as usize] {
+                if self.vertex_alive[v as usize] && !self.is_locked(v) {
                     for &f in faces {
                         let (_, next, _) = crate::topology::rotate_to(self.faces[f as usize], v);
+                        if self.is_locked(next) {
+                            continue;
+                        }
                         let twin = faces.iter().any(|&g| {
                             let (_, _, prev) =
                                 crate::topology::rotate_to(self.faces[g as usize], v);
@@ -411,8 +509,10 @@ impl<'c> Collapser<'c> {
             }
         }
         for w in neighbours {
-            let e = self.entry(keep, w);
-            self.heap.push(e);
+            if !self.is_locked(w) {
+                let e = self.entry(keep, w);
+                self.heap.push(e);
+            }
         }
     }
 

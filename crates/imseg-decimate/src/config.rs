@@ -28,7 +28,7 @@ pub enum Decimator {
 ///
 /// `Default`: `target = Vertices(2000)`, `boundary_weight = 10.0`,
 /// `min_triangle_quality = 0.1`, `flip_threshold = 0.2`, `optimal_placement = true`,
-/// `decimator = Qem`.
+/// `decimator = Qem`, `partition_min_vertices = 50_000`.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct DecimateConfig {
@@ -55,6 +55,15 @@ pub struct DecimateConfig {
     pub optimal_placement: bool,
     /// Which simplifier to run.
     pub decimator: Decimator,
+    /// QEM to a vertex target on meshes with at least this many vertices starts with a
+    /// partitioned, parallel phase: parts of about 65k vertices along a Morton curve, each
+    /// decimated on its own to an eighth (vertices on faces between parts stay locked), then
+    /// the whole mesh continues to the target (see the crate README). It runs only when an
+    /// eighth of the mesh is at least twice the target (the largest target, for levels). The
+    /// result is a valid decimation with the same guarantees, deterministic on any thread
+    /// count, but not collapse-for-collapse the single queue's. Default `50_000`;
+    /// `usize::MAX` disables it.
+    pub partition_min_vertices: usize,
 }
 
 impl Default for DecimateConfig {
@@ -66,6 +75,7 @@ impl Default for DecimateConfig {
             flip_threshold: 0.2,
             optimal_placement: true,
             decimator: Decimator::Qem,
+            partition_min_vertices: 50_000,
         }
     }
 }

@@ -6,6 +6,7 @@ use sprs::CsMat;
 use crate::collapse::{Collapser, Counters, Snapshot};
 use crate::config::{DecimateConfig, Decimator, Target};
 use crate::geometry::{bounding_box, dist2};
+use crate::partition::{FirstPhase, first_phase};
 use crate::prolongation::prolongation_with_stats;
 use crate::topology::{Topology, validate};
 use crate::{DecimateError, meshopt_backend};
@@ -148,12 +149,19 @@ pub fn decimate_triangles(
     };
     match config.decimator {
         Decimator::Qem => {
-            let mut c = Collapser::new(triangles, positions, &topo, config);
+            // An error target needs the global queue's order (the first error above the bound
+            // ends the run), so only vertex targets use the partitioned phase.
+            let first = if max_error.is_finite() {
+                None
+            } else {
+                first_phase(triangles, positions, &topo, config, target_vertices)
+            };
+            let mut c = collapser(triangles, positions, &topo, config, first.as_ref());
             let reached = c.run(target_vertices, max_error);
             Ok(finish(
                 positions,
                 triangles.len(),
-                c.snapshot(),
+                compose(c.snapshot(), first.as_ref()),
                 reached,
                 diag,
                 config.decimator,
@@ -198,11 +206,12 @@ pub fn decimate_levels_triangles(
     let diag = diagonal(positions);
     match config.decimator {
         Decimator::Qem => {
-            let mut c = Collapser::new(triangles, positions, &topo, config);
+            let first = first_phase(triangles, positions, &topo, config, targets[0]);
+            let mut c = collapser(triangles, positions, &topo, config, first.as_ref());
             let mut snaps = Vec::with_capacity(targets.len());
             for &t in targets {
                 let reached = c.run(t, f64::INFINITY);
-                snaps.push((c.snapshot(), reached));
+                snaps.push((compose(c.snapshot(), first.as_ref()), reached));
             }
             Ok(snaps
                 .into_iter()
@@ -223,6 +232,41 @@ pub fn decimate_levels_triangles(
             .map(|&t| run_meshopt(triangles, positions, &topo, t, f64::INFINITY, diag))
             .collect(),
     }
+}
+
+/// The collapser of the whole mesh: from the input, or from where the partitioned first
+/// phase left it.
+fn collapser<'c>(
+    triangles: &[[u32; 3]],
+    positions: &[[f64; 3]],
+    topo: &Topology,
+    config: &'c DecimateConfig,
+    first: Option<&FirstPhase>,
+) -> Collapser<'c> {
+    match first {
+        None => Collapser::new(triangles, positions, topo, config),
+        Some(f) => Collapser::from_state(
+            f.faces.clone(),
+            f.verts.clone(),
+            f.boundary.clone(),
+            Vec::new(),
+            config,
+        ),
+    }
+}
+
+/// A snapshot of the whole-mesh run in terms of the fine mesh: representatives composed with
+/// the first phase's, counters added.
+fn compose(mut s: Snapshot, first: Option<&FirstPhase>) -> Snapshot {
+    if let Some(f) = first {
+        s.representative = f
+            .representative
+            .iter()
+            .map(|&r| s.representative[r as usize])
+            .collect();
+        s.counters.add(&f.counters);
+    }
+    s
 }
 
 /// Bounding-box diagonal (1 for a single point, so relative errors stay finite).

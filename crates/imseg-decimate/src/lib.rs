@@ -47,6 +47,7 @@ mod error;
 mod geometry;
 mod heap;
 mod meshopt_backend;
+mod partition;
 mod prolongation;
 mod quadric;
 mod topology;

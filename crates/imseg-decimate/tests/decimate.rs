@@ -462,3 +462,107 @@ fn psb_dev_meshes_decimate_to_2000_with_their_topology() {
         );
     }
 }
+
+/// The partitioned first phase forced on (it is off below 50k vertices by default).
+fn partitioned(n: usize) -> DecimateConfig {
+    let mut c = vertices(n);
+    c.partition_min_vertices = 0;
+    c
+}
+
+#[test]
+fn partitioned_phase_keeps_topology_boundary_and_components() {
+    // Closed genus 0, genus 1 and a mesh with one boundary loop and corners, each cut into
+    // parts (two here: about 65k vertices per part), plus two components that may share a part.
+    let sphere = generators::icosphere(5);
+    let torus = generators::torus(1.0, 0.35, 160, 64);
+    let grid = generators::grid(120, 90, 1.2, 0.9, 0.2, 7);
+    let mut pair = generators::icosphere(4);
+    let offset = pair.positions.len() as u32;
+    pair.positions
+        .extend(torus.positions.iter().map(|p| [p[0] + 1.5, p[1], p[2]]));
+    pair.triangles
+        .extend(torus.triangles.iter().map(|t| t.map(|v| v + offset)));
+    for (fine, target) in [(&sphere, 500), (&torus, 400), (&grid, 400), (&pair, 600)] {
+        let d = decimate(&mesh_of(fine), &fine.positions, &partitioned(target)).unwrap();
+        let single = decimate(&mesh_of(fine), &fine.positions, &vertices(target)).unwrap();
+        assert_ne!(d.positions, single.positions, "the phase ran");
+        assert!(d.report.target_reached, "{target}");
+        assert_eq!(d.report.n_vertices, target);
+        assert_consistent(fine, &d);
+        assert_eq!(
+            d.report.collapses,
+            fine.positions.len() - target,
+            "every collapse removes one vertex"
+        );
+        // The coarse surface stays close to the fine one.
+        assert!(d.report.max_projection_distance_relative < 0.05);
+    }
+}
+
+#[test]
+fn partitioned_phase_matches_the_single_queue_in_quality() {
+    let fine = generators::icosphere(6);
+    let mesh = mesh_of(&fine);
+    let single = decimate(&mesh, &fine.positions, &vertices(1000)).unwrap();
+    let parts = decimate(&mesh, &fine.positions, &partitioned(1000)).unwrap();
+    assert_ne!(single.positions, parts.positions, "the phase ran");
+    let (s, p) = (&single.report, &parts.report);
+    assert!(
+        p.max_error_relative < 1.5 * s.max_error_relative,
+        "{} vs {}",
+        p.max_error_relative,
+        s.max_error_relative
+    );
+    assert!(p.max_projection_distance_relative < 1.5 * s.max_projection_distance_relative);
+    // Every coarse vertex stays on the unit sphere up to the decimation error.
+    for q in &parts.positions {
+        let r = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+        assert!((r - 1.0).abs() < 0.02, "radius {r}");
+    }
+}
+
+#[test]
+fn partitioned_phase_is_deterministic_and_levels_stay_one_sequence() {
+    let fine = generators::torus(1.0, 0.4, 200, 80);
+    let mesh = mesh_of(&fine);
+    let run = || decimate(&mesh, &fine.positions, &partitioned(300)).unwrap();
+    let a = run();
+    for threads in [1, 3] {
+        let b = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(run);
+        assert_eq!(a.positions, b.positions);
+        assert_eq!(a.triangles, b.triangles);
+        assert_eq!(a.representative, b.representative);
+        assert_eq!(a.prolongation, b.prolongation);
+        assert_eq!(a.report, b.report);
+    }
+    let mut config = DecimateConfig::default();
+    config.partition_min_vertices = 0;
+    let levels = decimate_levels(&mesh, &fine.positions, &[1000, 600, 300], &config).unwrap();
+    assert_eq!(levels[2].positions, a.positions);
+    assert_eq!(levels[2].triangles, a.triangles);
+    assert_eq!(levels[2].prolongation, a.prolongation);
+    for d in &levels {
+        assert_consistent(&fine, d);
+    }
+}
+
+#[test]
+fn large_mesh_takes_the_partitioned_phase_by_default_with_three_parts() {
+    // 208,000 vertices: above the default threshold, three parts of about 69k.
+    let fine = generators::torus(1.0, 0.3, 520, 400);
+    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(2000)).unwrap();
+    assert!(d.report.target_reached);
+    assert_consistent(&fine, &d);
+    assert_eq!(topology(d.positions.len(), &d.triangles).1, vec![Some(1)]);
+    assert_eq!(d.report.n_projection_fallbacks, 0);
+    let mut off = vertices(2000);
+    off.partition_min_vertices = usize::MAX;
+    let single = decimate(&mesh_of(&fine), &fine.positions, &off).unwrap();
+    assert_ne!(d.positions, single.positions, "the phase ran");
+    assert!(d.report.max_error_relative < 1.5 * single.report.max_error_relative);
+}
