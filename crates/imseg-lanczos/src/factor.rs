@@ -174,8 +174,9 @@ pub struct Factorization {
 }
 
 /// Factor size (stored values) from which multi-column solves run as two halves in parallel:
-/// 16M values, 128 MB, several times the last-level cache.
-const SPLIT_SOLVE_MIN_VALUES: usize = 16 << 20;
+/// 1M values (8 MB), about a 25k-vertex mesh Laplacian. Below it a solve takes milliseconds and
+/// the halves would mostly add synchronization.
+const SPLIT_SOLVE_MIN_VALUES: usize = 1 << 20;
 
 /// Solve workspaces kept between solves. faer's solve permutes the right-hand side into a
 /// #V-row workspace; a fresh one per solve is a fresh run of page faults (about 50 MB per
@@ -339,10 +340,10 @@ impl Factorization {
         // A multi-column solve with a large factor is bound by reading the factor from memory;
         // two halves solved side by side spread that over both cores (measured 1.3–1.5×
         // faster for 14 columns at 933k vertices, 88M factor values, where faer's own
-        // Par::rayon(2) is 3–4× slower). With a factor that mostly fits in cache the halves
-        // only lose the wider block's efficiency (a direct 8-column Lanczos at 50k vertices
-        // was 20–30 % slower), hence the size threshold. The split depends on the matrix and
-        // the block, never on the thread count, so results are bit-identical on any pool.
+        // Par::rayon(2) is 3–4× slower), and since the solve workspaces are kept between solves
+        // also at 50k–134k vertices (2.6M–9.7M values: the refinement 25–30 % faster, a direct
+        // 40-pair band at 50k 10–15 % faster). The split depends on the matrix and the block,
+        // never on the thread count, so results are bit-identical on any pool.
         self.solve_blocks(rhs, self.values.len() >= SPLIT_SOLVE_MIN_VALUES);
     }
 
