@@ -110,6 +110,66 @@ fn multiresolution_eigenvectors_match_a_direct_solve() {
     }
 }
 
+#[test]
+fn multiresolution_eigenvectors_match_a_direct_solve_through_the_partitioned_decimation() {
+    // PSB 1 after two Loop subdivisions (75k vertices): large enough for the decimation's
+    // partitioned first phase, whose proxy must serve the refinement as well as a single
+    // queue's.
+    let Some(data) = common::shared_data() else {
+        return;
+    };
+    let mut soup = common::read_clean(&data.join("psb_dev/off/1.off"));
+    for _ in 0..2 {
+        soup = imseg_halfedge::generators::subdivide(
+            &soup,
+            imseg_halfedge::generators::Subdivision::Loop,
+        );
+    }
+    let n = soup.positions.len();
+    let defaults = imseg_decimate::DecimateConfig::default();
+    assert!(
+        n >= defaults.partition_min_vertices && n >= 16 * 2000,
+        "{n} vertices no longer take the partitioned phase"
+    );
+    let k = 6;
+    let mut config = SegmentConfig::default();
+    config.k = KChoice::Fixed(k);
+    config.refine.tol = 1e-7;
+    config.reorder = false;
+    let result = segment(&soup.positions, &soup.triangles, &config).expect("segments");
+    assert!(
+        !result
+            .refinement
+            .as_ref()
+            .expect("proxy path")
+            .fell_back_to_lanczos
+    );
+    let l = cotan_laplacian(&soup.positions, &soup.triangles).unwrap();
+    let m = mass_matrix(&soup.positions, &soup.triangles, MassKind::Voronoi).unwrap();
+    let direct = lanczos(
+        l.view(),
+        &Mass::Diagonal(&m),
+        k + 1,
+        &LanczosConfig::default(),
+    )
+    .unwrap();
+    for i in 1..k {
+        let rel = (result.eigenvalues[i] - direct.eigenvalues[i]).abs() / direct.eigenvalues[i];
+        assert!(rel < 1e-6, "λ_{i}: rel {rel:e}");
+    }
+    let width = if direct.eigenvalues[k - 1] < direct.eigenvalues[k] * (1.0 - 1e-3) {
+        k
+    } else {
+        k - 1
+    };
+    let dist = common::subspace_distance(
+        &direct.eigenvectors.columns(0, width),
+        &result_vectors(&result, width),
+        &m,
+    );
+    assert!(dist.iter().all(|&d| d < 1e-3), "subspace distance {dist:?}");
+}
+
 fn result_vectors(r: &imseg_segment::Segmentation, width: usize) -> imseg_lanczos::Block {
     r.eigenvectors.columns(0, width)
 }
