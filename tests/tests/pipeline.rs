@@ -137,12 +137,19 @@ fn multiresolution_eigenvectors_match_a_direct_solve_through_the_partitioned_dec
     config.refine.tol = 1e-7;
     config.reorder = false;
     let result = segment(&soup.positions, &soup.triangles, &config).expect("segments");
+    let refinement = result.refinement.as_ref().expect("proxy path");
+    assert!(!refinement.fell_back_to_lanczos);
+    // A proxy whose low band is off (bad quadrics, a broken representative map) still converges
+    // to 1e-7, but from a worse start and in more steps.
+    eprintln!(
+        "75k mesh: {} refinement iterations, residuals {:?}",
+        refinement.iterations, refinement.residual_history
+    );
     assert!(
-        !result
-            .refinement
-            .as_ref()
-            .expect("proxy path")
-            .fell_back_to_lanczos
+        refinement.iterations <= 8 && refinement.residual_history[1] < 2e-2,
+        "refinement from the proxy: {} iterations, residuals {:?}",
+        refinement.iterations,
+        refinement.residual_history
     );
     let l = cotan_laplacian(&soup.positions, &soup.triangles).unwrap();
     let m = mass_matrix(&soup.positions, &soup.triangles, MassKind::Voronoi).unwrap();

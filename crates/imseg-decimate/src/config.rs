@@ -56,7 +56,7 @@ pub struct DecimateConfig {
     /// Which simplifier to run.
     pub decimator: Decimator,
     /// QEM to a vertex target on meshes with at least this many vertices starts with a
-    /// partitioned, parallel phase: parts of about 65k vertices along a Morton curve, each
+    /// partitioned, parallel phase: `max(2, #V / 65,536)` parts along a Morton curve, each
     /// decimated on its own to an eighth (vertices on faces between parts stay locked), then
     /// the whole mesh continues to the target (see the crate README). It runs only when an
     /// eighth of the mesh is at least twice the target (the largest target, for levels). The

@@ -151,12 +151,12 @@ pub fn decimate_triangles(
         Decimator::Qem => {
             // An error target needs the global queue's order (the first error above the bound
             // ends the run), so only vertex targets use the partitioned phase.
-            let first = if max_error.is_finite() {
+            let mut first = if max_error.is_finite() {
                 None
             } else {
                 first_phase(triangles, positions, &topo, config, target_vertices)
             };
-            let mut c = collapser(triangles, positions, &topo, config, first.as_ref());
+            let mut c = collapser(triangles, positions, &topo, config, first.as_mut());
             let reached = c.run(target_vertices, max_error);
             Ok(finish(
                 positions,
@@ -187,6 +187,12 @@ pub fn decimate_triangles(
 /// remaining levels are the stalled mesh with `target_reached = false`. With
 /// [`Decimator::Meshopt`] each level is a separate meshopt run from the fine mesh.
 ///
+/// The partitioned first phase ([`DecimateConfig::partition_min_vertices`]) runs for a level
+/// list when an eighth of the mesh is at least twice the *first* target, for
+/// [`decimate_triangles`] when it is at least twice its own target; a level equals a single
+/// decimation to the same target when both or neither take the phase (always, if the first
+/// target is at most #V / 16).
+///
 /// # Errors
 /// As [`decimate_triangles`], plus [`DecimateError::InvalidInput`] for empty or
 /// non-decreasing `targets`.
@@ -206,8 +212,8 @@ pub fn decimate_levels_triangles(
     let diag = diagonal(positions);
     match config.decimator {
         Decimator::Qem => {
-            let first = first_phase(triangles, positions, &topo, config, targets[0]);
-            let mut c = collapser(triangles, positions, &topo, config, first.as_ref());
+            let mut first = first_phase(triangles, positions, &topo, config, targets[0]);
+            let mut c = collapser(triangles, positions, &topo, config, first.as_mut());
             let mut snaps = Vec::with_capacity(targets.len());
             for &t in targets {
                 let reached = c.run(t, f64::INFINITY);
@@ -241,14 +247,15 @@ fn collapser<'c>(
     positions: &[[f64; 3]],
     topo: &Topology,
     config: &'c DecimateConfig,
-    first: Option<&FirstPhase>,
+    first: Option<&mut FirstPhase>,
 ) -> Collapser<'c> {
     match first {
         None => Collapser::new(triangles, positions, topo, config),
+        // The mesh moves into the collapser; the maps stay for `compose`.
         Some(f) => Collapser::from_state(
-            f.faces.clone(),
-            f.verts.clone(),
-            f.boundary.clone(),
+            std::mem::take(&mut f.faces),
+            std::mem::take(&mut f.verts),
+            std::mem::take(&mut f.boundary),
             Vec::new(),
             config,
         ),

@@ -463,6 +463,29 @@ fn psb_dev_meshes_decimate_to_2000_with_their_topology() {
     }
 }
 
+/// Every fine vertex stays near the coarse vertex it was merged into: within two of the
+/// longest coarse edges, a small fraction of the mesh (a wrong representative map sends
+/// vertices across it).
+fn assert_representatives_nearby(fine: &TriangleSoup, d: &Decimation) {
+    let dist = |a: [f64; 3], b: [f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    let longest = d
+        .triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .map(|(a, b)| dist(d.positions[a as usize], d.positions[b as usize]))
+        .fold(0.0f64, f64::max);
+    for (v, &r) in d.representative.iter().enumerate() {
+        let e = dist(fine.positions[v], d.positions[r as usize]);
+        assert!(
+            e <= 2.0 * longest,
+            "vertex {v}: {e} from its representative (longest edge {longest})"
+        );
+    }
+    assert_eq!(d.report.n_projection_fallbacks, 0);
+}
+
 /// The partitioned first phase forced on (it is off below 50k vertices by default).
 fn partitioned(n: usize) -> DecimateConfig {
     let mut c = vertices(n);
@@ -490,6 +513,7 @@ fn partitioned_phase_keeps_topology_boundary_and_components() {
         assert!(d.report.target_reached, "{target}");
         assert_eq!(d.report.n_vertices, target);
         assert_consistent(fine, &d);
+        assert_representatives_nearby(fine, &d);
         assert_eq!(
             d.report.collapses,
             fine.positions.len() - target,
@@ -565,4 +589,22 @@ fn large_mesh_takes_the_partitioned_phase_by_default_with_three_parts() {
     let single = decimate(&mesh_of(&fine), &fine.positions, &off).unwrap();
     assert_ne!(d.positions, single.positions, "the phase ran");
     assert!(d.report.max_error_relative < 1.5 * single.report.max_error_relative);
+}
+
+#[test]
+fn partitioned_phase_keeps_a_thin_strip_from_pinching() {
+    // Three rows of vertices: almost every interior edge joins two boundary vertices, which the
+    // sequential run must refuse to collapse (it would pinch the strip) from the boundary flags
+    // the parts hand over.
+    let strip = generators::grid(700, 2, 7.0, 0.02, 0.1, 3);
+    let target = 80;
+    let d = decimate(&mesh_of(&strip), &strip.positions, &partitioned(target)).unwrap();
+    let single = decimate(&mesh_of(&strip), &strip.positions, &vertices(target)).unwrap();
+    assert_ne!(d.positions, single.positions, "the phase ran");
+    assert_consistent(&strip, &d);
+    assert_representatives_nearby(&strip, &d);
+    assert!(
+        d.report.rejected_boundary > 0,
+        "the boundary rule was exercised"
+    );
 }

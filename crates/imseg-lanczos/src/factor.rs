@@ -381,8 +381,10 @@ impl Factorization {
         self.scratch.give_back((kept, buf));
     }
 
-    /// Overwrites every column `b` of `rhs` (#V by k) with `A⁻¹ b`. Sequential, so the result is
-    /// bit-identical on any thread count. Panics if `rhs.n_rows() != n` (a caller bug).
+    /// Overwrites every column `b` of `rhs` (#V by k) with `A⁻¹ b`. From 1M factor values a
+    /// block of four or more columns is solved as two fixed halves in parallel; the halves depend
+    /// only on the factor and the block, so the result is bit-identical on any thread count.
+    /// Panics if `rhs.n_rows() != n` (a caller bug).
     pub fn solve_in_place(&self, rhs: &mut Block) {
         assert_eq!(
             rhs.n_rows(),

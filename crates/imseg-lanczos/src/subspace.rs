@@ -4,10 +4,10 @@
 //! factorization of the fine `L − σM` finish the job.
 //!
 //! Iteration: `Y ← (L − σM)⁻¹ M X_active`, M-orthogonalize `Y` against the locked vectors,
-//! Rayleigh–Ritz with `L` on `Y` (or on `[X_active, P, Y]`, accelerated, P the previous
-//! update directions), lock the leading pairs whose residual meets the tolerance. Eigenvector `i` converges like
-//! `((λ_i − σ)/(λ_{p+1} − σ))^k` for a block of `p` vectors, which is why guard vectors
-//! (`p > nev`) pay off.
+//! Rayleigh–Ritz with `L` on `Y` (or on `[X_active, P, Y]`, accelerated, P the previous update
+//! directions), lock the leading pairs whose residual meets the tolerance. Eigenvector `i`
+//! converges like `((λ_i − σ)/(λ_{p+1} − σ))^k` for a block of `p` vectors, which is why guard
+//! vectors (`p > nev`) pay off.
 //!
 //! Cost per step on #V rows: one block solve, one product `L·Y` of the new directions (four
 //! columns per pass over `L`), a few Gram matrices and small right-multiplications of the search
