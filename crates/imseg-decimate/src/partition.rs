@@ -187,10 +187,7 @@ fn morton_parts(positions: &[[f64; 3]], n_parts: usize) -> Vec<u32> {
         .map(|(v, p)| {
             let q: [u64; 3] =
                 std::array::from_fn(|i| ((p[i] - lo[i]) * scale[i]).clamp(0.0, 2097151.0) as u64);
-            (
-                spread(q[0]) | (spread(q[1]) << 1) | (spread(q[2]) << 2),
-                v as u32,
-            )
+            (imseg_halfedge::geometry::morton_code(q), v as u32)
         })
         .collect();
     keyed.par_sort_unstable();
@@ -199,28 +196,4 @@ fn morton_parts(positions: &[[f64; 3]], n_parts: usize) -> Vec<u32> {
         part[v as usize] = (rank * n_parts / n) as u32;
     }
     part
-}
-
-/// The 21 low bits of `x` spread to every third bit.
-fn spread(x: u64) -> u64 {
-    let mut x = x & 0x1f_ffff;
-    x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
-    x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
-    x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
-    x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
-    x = (x | (x << 2)) & 0x1249_2492_4924_9249;
-    x
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn spread_interleaves() {
-        assert_eq!(spread(0b1), 0b1);
-        assert_eq!(spread(0b11), 0b1001);
-        assert_eq!(spread(0b101), 0b1_000_000 | 0b1);
-        assert_eq!(spread(0x1f_ffff).count_ones(), 21);
-    }
 }

@@ -167,9 +167,43 @@ pub fn corner_cotangents(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<
         .collect()
 }
 
+/// The Morton (Z-order) code of a point quantized to 21 bits per axis: the bits of `q[0]`,
+/// `q[1]`, `q[2]` interleaved (bit `i` of axis `a` at bit `3i + a`). Sorting points by it keeps
+/// neighbours in space close in the order, which is what vertex reorderings for cache
+/// locality and spatial partitions need. Bits above the 21st are ignored.
+#[must_use]
+pub fn morton_code(q: [u64; 3]) -> u64 {
+    spread_bits(q[0]) | (spread_bits(q[1]) << 1) | (spread_bits(q[2]) << 2)
+}
+
+/// The low 21 bits of `x` spread so that bit `i` lands at bit `3i`.
+fn spread_bits(mut x: u64) -> u64 {
+    x &= 0x1f_ffff;
+    x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
+    x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
+    x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
+    x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
+    x = (x | (x << 2)) & 0x1249_2492_4924_9249;
+    x
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn morton_code_interleaves_the_axes() {
+        assert_eq!(spread_bits(0b1), 0b1);
+        assert_eq!(spread_bits(0b11), 0b1001);
+        assert_eq!(spread_bits(0x1f_ffff).count_ones(), 21);
+        assert_eq!(spread_bits(1 << 20), 1 << 60);
+        assert_eq!(morton_code([1, 0, 0]), 0b001);
+        assert_eq!(morton_code([0, 1, 0]), 0b010);
+        assert_eq!(morton_code([0, 0, 1]), 0b100);
+        assert_eq!(morton_code([3, 0, 1]), 0b001_101);
+        // Bits above 21 are ignored.
+        assert_eq!(morton_code([1 << 21, 0, 0]), 0);
+    }
 
     const RIGHT: [[f64; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
 

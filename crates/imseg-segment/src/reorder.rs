@@ -88,7 +88,7 @@ pub fn morton_order(positions: &[[f64; 3]]) -> Reordering {
                 }
             };
             (
-                spread(q(0)) | (spread(q(1)) << 1) | (spread(q(2)) << 2),
+                imseg_halfedge::geometry::morton_code([q(0), q(1), q(2)]),
                 i as u32,
             )
         })
@@ -102,28 +102,9 @@ pub fn morton_order(positions: &[[f64; 3]]) -> Reordering {
     Reordering { order, rank }
 }
 
-/// Spreads the low 21 bits of `x` so that bit i lands at bit 3i.
-fn spread(mut x: u64) -> u64 {
-    x &= 0x1f_ffff;
-    x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
-    x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
-    x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
-    x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
-    x = (x | (x << 2)) & 0x1249_2492_4924_9249;
-    x
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn spread_interleaves_bits() {
-        assert_eq!(spread(0b1), 0b1);
-        assert_eq!(spread(0b11), 0b1001);
-        assert_eq!(spread(0x1f_ffff).count_ones(), 21);
-        assert_eq!(spread(1 << 20), 1 << 60);
-    }
 
     #[test]
     fn permutation_round_trips() {
