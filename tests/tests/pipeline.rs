@@ -76,37 +76,11 @@ fn multiresolution_eigenvectors_match_a_direct_solve() {
             .expect("PSB meshes above 3000 vertices use the proxy");
         assert!(!refinement.fell_back_to_lanczos);
 
-        let l = cotan_laplacian(&soup.positions, &soup.triangles).unwrap();
-        let m = mass_matrix(&soup.positions, &soup.triangles, MassKind::Voronoi).unwrap();
-        let direct = lanczos(
-            l.view(),
-            &Mass::Diagonal(&m),
-            k + 1,
-            &LanczosConfig::default(),
-        )
-        .unwrap();
-        for i in 1..k {
-            let rel = (result.eigenvalues[i] - direct.eigenvalues[i]).abs() / direct.eigenvalues[i];
-            assert!(
-                rel < 1e-6,
-                "mesh {id}: λ_{i} {} vs direct {} (rel {rel:e})",
-                result.eigenvalues[i],
-                direct.eigenvalues[i]
-            );
-        }
-        // Compare the subspaces of the first k − 1 pairs (a gap after them is not guaranteed
-        // at k; λ_{k−1} < λ_k strictly on these meshes, checked above through the values).
-        let gap_ok = direct.eigenvalues[k - 1] < direct.eigenvalues[k] * (1.0 - 1e-3);
-        let width = if gap_ok { k } else { k - 1 };
-        let ours = result_vectors(&result, width);
-        let reference = direct.eigenvectors.columns(0, width);
-        let dist = common::subspace_distance(&reference, &ours, &m);
-        let worst = dist.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let worst = assert_matches_direct(&format!("mesh {id}"), &soup, &result, k);
         eprintln!(
             "mesh {id}: {} refinement iterations, largest principal-angle sine ≤ {worst:.2e}",
             refinement.iterations
         );
-        assert!(worst < 1e-3, "mesh {id}: subspace distance {dist:?}");
     }
 }
 
@@ -151,6 +125,19 @@ fn multiresolution_eigenvectors_match_a_direct_solve_through_the_partitioned_dec
         refinement.iterations,
         refinement.residual_history
     );
+    assert_matches_direct("75k mesh", &soup, &result, k);
+}
+
+/// Asserts that the segmentation's first `k` eigenpairs match a direct shift-invert Lanczos
+/// solve of the same pencil: eigenvalues 1..k to 1e-6 relative, the subspace of the first k
+/// pairs (k − 1 when λ_{k−1} and λ_k are not separated) to principal-angle sines below 1e-3.
+/// Returns the largest sine.
+fn assert_matches_direct(
+    what: &str,
+    soup: &imseg_halfedge::TriangleSoup,
+    result: &imseg_segment::Segmentation,
+    k: usize,
+) -> f64 {
     let l = cotan_laplacian(&soup.positions, &soup.triangles).unwrap();
     let m = mass_matrix(&soup.positions, &soup.triangles, MassKind::Voronoi).unwrap();
     let direct = lanczos(
@@ -162,19 +149,25 @@ fn multiresolution_eigenvectors_match_a_direct_solve_through_the_partitioned_dec
     .unwrap();
     for i in 1..k {
         let rel = (result.eigenvalues[i] - direct.eigenvalues[i]).abs() / direct.eigenvalues[i];
-        assert!(rel < 1e-6, "λ_{i}: rel {rel:e}");
+        assert!(
+            rel < 1e-6,
+            "{what}: λ_{i} {} vs direct {} (rel {rel:e})",
+            result.eigenvalues[i],
+            direct.eigenvalues[i]
+        );
     }
-    let width = if direct.eigenvalues[k - 1] < direct.eigenvalues[k] * (1.0 - 1e-3) {
-        k
-    } else {
-        k - 1
-    };
+    // Compare the subspaces of the first k − 1 pairs (a gap after them is not guaranteed at k;
+    // λ_{k−1} < λ_k strictly on these meshes, checked above through the values).
+    let gap_ok = direct.eigenvalues[k - 1] < direct.eigenvalues[k] * (1.0 - 1e-3);
+    let width = if gap_ok { k } else { k - 1 };
     let dist = common::subspace_distance(
         &direct.eigenvectors.columns(0, width),
-        &result_vectors(&result, width),
+        &result_vectors(result, width),
         &m,
     );
-    assert!(dist.iter().all(|&d| d < 1e-3), "subspace distance {dist:?}");
+    let worst = dist.iter().fold(0.0_f64, |a, &b| a.max(b));
+    assert!(worst < 1e-3, "{what}: subspace distance {dist:?}");
+    worst
 }
 
 fn result_vectors(r: &imseg_segment::Segmentation, width: usize) -> imseg_lanczos::Block {
