@@ -237,29 +237,24 @@ impl<'c> Collapser<'c> {
     /// with each vertex's alive representative (as an index into the compacted vertices) —
     /// what a later collapser continues from.
     pub(crate) fn into_state(self) -> State {
-        let snap = self.snapshot();
-        let n = self.verts.len();
-        let mut verts = Vec::with_capacity(self.n_alive);
-        let mut boundary = Vec::with_capacity(self.n_alive);
-        let mut vertex_origin = Vec::with_capacity(self.n_alive);
-        for v in 0..n {
-            if self.vertex_alive[v] {
-                verts.push(self.verts[v]);
-                boundary.push(self.boundary[v]);
-                vertex_origin.push(v as u32);
-            }
-        }
+        let (vertex_origin, faces, representative) = self.compact();
         let face_origin = (0..self.faces.len() as u32)
             .filter(|&f| self.face_alive[f as usize])
             .collect();
         State {
-            verts,
+            verts: vertex_origin
+                .iter()
+                .map(|&v| self.verts[v as usize])
+                .collect(),
+            boundary: vertex_origin
+                .iter()
+                .map(|&v| self.boundary[v as usize])
+                .collect(),
             vertex_origin,
-            faces: snap.triangles,
+            faces,
             face_origin,
-            boundary,
-            representative: snap.representative,
-            counters: snap.counters,
+            representative,
+            counters: self.counters,
         }
     }
 
@@ -578,13 +573,29 @@ impl<'c> Collapser<'c> {
     /// The current mesh, compacted: alive vertices in increasing input order, alive faces in
     /// increasing input order.
     pub(crate) fn snapshot(&self) -> Snapshot {
+        let (vertex_origin, triangles, representative) = self.compact();
+        Snapshot {
+            positions: vertex_origin
+                .iter()
+                .map(|&v| self.verts[v as usize].pos)
+                .collect(),
+            triangles,
+            representative,
+            counters: self.counters,
+        }
+    }
+
+    /// The alive vertices (their collapser indices, increasing), the alive faces over the
+    /// compacted numbering (in increasing face order), and every vertex's alive root in that
+    /// numbering.
+    fn compact(&self) -> (Vec<u32>, Vec<[u32; 3]>, Vec<u32>) {
         let n = self.verts.len();
         let mut new_index = vec![u32::MAX; n];
-        let mut positions = Vec::with_capacity(self.n_alive);
+        let mut vertex_origin = Vec::with_capacity(self.n_alive);
         for v in 0..n {
             if self.vertex_alive[v] {
-                new_index[v] = positions.len() as u32;
-                positions.push(self.verts[v].pos);
+                new_index[v] = vertex_origin.len() as u32;
+                vertex_origin.push(v as u32);
             }
         }
         let triangles: Vec<[u32; 3]> = self
@@ -615,12 +626,7 @@ impl<'c> Collapser<'c> {
             root[v] = top;
         }
         let representative = root.iter().map(|&r| new_index[r as usize]).collect();
-        Snapshot {
-            positions,
-            triangles,
-            representative,
-            counters: self.counters,
-        }
+        (vertex_origin, triangles, representative)
     }
 }
 
