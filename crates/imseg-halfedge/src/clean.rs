@@ -182,6 +182,16 @@ pub struct Cleaned {
 /// # Panics
 /// If `3 · #F` does not fit in `u32` (over 1.4 billion faces; ids are `u32`).
 pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshError> {
+    clean_with(soup, config, true)
+}
+
+/// [`clean()`], with the orientation shortcut of stage 6 on or off (off: the parity union-find
+/// decides everything; the tests check that both give the same result).
+fn clean_with(
+    soup: &TriangleSoup,
+    config: &CleanConfig,
+    shortcuts: bool,
+) -> Result<Cleaned, MeshError> {
     let n_in = soup.positions.len();
     let mut report = CleanReport {
         n_input_vertices: n_in,
@@ -198,7 +208,7 @@ pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshE
 
     let (mut faces, mut origin) = drop_degenerate(soup, &rep, &referenced, config, &mut report);
     if config.drop_duplicates {
-        drop_duplicates(&mut faces, &mut origin, &mut report);
+        drop_duplicates(&mut faces, &mut origin, n_in, &mut report);
     }
     if faces.is_empty() {
         return Err(MeshError::Empty);
@@ -219,6 +229,8 @@ pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshE
             &mut faces,
             &sides,
             &origin,
+            work_origin.len(),
+            shortcuts,
             config.outward,
             position,
             &mut report,
@@ -370,21 +382,50 @@ fn drop_degenerate(
 }
 
 /// Stage 4: keeps the first face of every vertex set.
-fn drop_duplicates(faces: &mut Vec<[u32; 3]>, origin: &mut Vec<u32>, report: &mut CleanReport) {
-    let mut keys: Vec<([u32; 3], u32)> = faces
+///
+/// Faces are bucketed by their smallest vertex (a counting sort) and only the few faces of a
+/// bucket are compared: O(#F) for bounded valence, where one comparison sort of all faces
+/// was the slowest step of cleaning a million-vertex mesh.
+fn drop_duplicates(
+    faces: &mut Vec<[u32; 3]>,
+    origin: &mut Vec<u32>,
+    n_vertices: usize,
+    report: &mut CleanReport,
+) {
+    let keys: Vec<[u32; 3]> = faces
         .iter()
-        .enumerate()
-        .map(|(i, t)| {
+        .map(|t| {
             let mut s = *t;
             s.sort_unstable();
-            (s, i as u32)
+            s
         })
         .collect();
-    keys.sort_unstable();
+    let mut start = vec![0usize; n_vertices + 1];
+    for k in &keys {
+        start[k[0] as usize + 1] += 1;
+    }
+    for v in 0..n_vertices {
+        start[v + 1] += start[v];
+    }
+    // Filled in increasing face order, so each bucket lists its faces in input order.
+    let mut fill = start.clone();
+    let mut bucket = vec![0u32; keys.len()];
+    for (f, k) in keys.iter().enumerate() {
+        bucket[fill[k[0] as usize]] = f as u32;
+        fill[k[0] as usize] += 1;
+    }
     let mut keep = vec![true; faces.len()];
-    for w in keys.windows(2) {
-        if w[0].0 == w[1].0 {
-            keep[w[1].1 as usize] = false;
+    for v in 0..n_vertices {
+        let b = &mut bucket[start[v]..start[v + 1]];
+        if b.len() < 2 {
+            continue;
+        }
+        // Stable: equal vertex sets stay in input order, and the first one is kept.
+        b.sort_by_key(|&f| keys[f as usize]);
+        for w in b.windows(2) {
+            if keys[w[0] as usize] == keys[w[1] as usize] {
+                keep[w[1] as usize] = false;
+            }
         }
     }
     let mut i = 0;
@@ -483,18 +524,27 @@ fn corner_of(faces: &[[u32; 3]], f: usize, v: u32) -> u32 {
     (3 * f + i) as u32
 }
 
+/// The edges of the faces after stage 5.
+struct Sides {
+    /// Sorted sides (see [`sorted_sides`]).
+    sides: Vec<(u32, u32, u32)>,
+    /// Ranges of `sides` on one undirected edge (see [`edge_groups`]).
+    groups: Vec<std::ops::Range<usize>>,
+    /// Whether the faces were manifold already (nothing cut or split).
+    untouched: bool,
+}
+
 /// Stage 5: cuts non-manifold edges and splits multi-fan vertices (or rejects them). Returns
-/// the sorted sides of the resulting faces (see [`sorted_sides`]).
+/// the sides of the resulting faces.
 fn make_manifold(
     faces: &mut [[u32; 3]],
     origin: &[u32],
     work_origin: &mut Vec<u32>,
     policy: NonManifoldPolicy,
     report: &mut CleanReport,
-) -> Result<Vec<(u32, u32, u32)>, MeshError> {
+) -> Result<Sides, MeshError> {
     let sides = sorted_sides(faces, work_origin.len());
     let groups = edge_groups(&sides);
-
     // Bow-ties are counted against the uncut surface: all faces on an edge joined.
     let mut joined = Corners::new(3 * faces.len());
     for g in &groups {
@@ -525,12 +575,20 @@ fn make_manifold(
                 n_fans: fans_before[v],
             });
         }
-        return Ok(sides);
+        return Ok(Sides {
+            sides,
+            groups,
+            untouched: true,
+        });
     }
     report.non_manifold_edges_split = n_nm_edges;
     report.non_manifold_vertices_split = n_nm_vertices;
     if n_nm_edges == 0 && n_nm_vertices == 0 {
-        return Ok(sides);
+        return Ok(Sides {
+            sides,
+            groups,
+            untouched: true,
+        });
     }
 
     let mut sides = sides;
@@ -546,7 +604,11 @@ fn make_manifold(
         sides = sorted_sides(faces, work_origin.len());
         groups = edge_groups(&sides);
         if groups.iter().all(|g| g.len() <= 2) {
-            return Ok(sides);
+            return Ok(Sides {
+                sides,
+                groups,
+                untouched: false,
+            });
         }
         // A detached face can still be in the glued pair's fan at both ends when the fans wrap
         // around; give such faces a private copy of the lower endpoint and re-fan.
@@ -607,56 +669,42 @@ fn split_fans(faces: &mut [[u32; 3]], uf: &mut Corners, work_origin: &mut Vec<u3
 /// edges with two faces (all edges have at most two after stage 5): a face's parity says
 /// whether it must be flipped relative to its component's lowest face. No adjacency lists or
 /// queues are built, which keeps this stage memory-light on meshes with millions of faces.
+/// When stage 5 found the faces manifold and every edge with two faces runs both ways (the
+/// usual input), no face needs flipping, and the components come from a union-find over the
+/// vertices instead (every vertex is a single fan, so faces sharing a vertex are connected
+/// through edges): half the elements, visited in face order.
 fn orient(
     faces: &mut [[u32; 3]],
-    sides: &[(u32, u32, u32)],
+    sides: &Sides,
     origin: &[u32],
+    n_vertices: usize,
+    shortcut: bool,
     outward: bool,
     position: impl Fn(u32) -> [f64; 3],
     report: &mut CleanReport,
 ) -> Result<(), MeshError> {
     let n = faces.len();
-    let groups = edge_groups(sides);
-    let mut uf = ParityForest::new(n);
-    let mut open = vec![false; n];
-    for g in &groups {
-        match g.len() {
-            1 => open[(sides[g.start].2 / 3) as usize] = true,
-            2 => {
-                let (s, p) = (sides[g.start].2, sides[g.start + 1].2);
-                // Two faces traversing the edge the same way need opposite parities.
-                let same = u8::from(side_tail(faces, s) == side_tail(faces, p));
-                let (f, q) = (s / 3, p / 3);
-                if !uf.union(f, q, same) {
-                    return Err(non_orientable(n, sides, &groups, origin, q));
-                }
-            }
-            _ => unreachable!("stage 5 leaves at most two faces per edge"),
-        }
+    let (groups, sides_list) = (&sides.groups, &sides.sides);
+    let consistent = shortcut
+        && sides.untouched
+        && groups.iter().all(|g| {
+            g.len() != 2
+                || side_tail(faces, sides_list[g.start].2)
+                    != side_tail(faces, sides_list[g.start + 1].2)
+        });
+    if consistent && !outward {
+        return Ok(());
     }
-
-    // Roots are the lowest face of their component, so per-root tallies index components.
-    let mut parity = vec![0u8; n];
-    let mut root = vec![0u32; n];
-    let mut ones = vec![0usize; n];
-    let mut size = vec![0usize; n];
+    let (root, flip) = if consistent {
+        (vertex_components(faces, n_vertices), vec![false; n])
+    } else {
+        majority_flips(faces, sides_list, groups, origin)?
+    };
     let mut closed = vec![true; n];
-    for f in 0..n {
-        let (r, p) = uf.find(f as u32);
-        root[f] = r;
-        parity[f] = p;
-        ones[r as usize] += usize::from(p);
-        size[r as usize] += 1;
-        closed[r as usize] &= !open[f];
+    for g in groups.iter().filter(|g| g.len() == 1) {
+        let f = (sides_list[g.start].2 / 3) as usize;
+        closed[root[f] as usize] = false;
     }
-    // Flip the minority parity; on a tie keep the lowest face as it is.
-    let flip: Vec<bool> = (0..n)
-        .map(|f| {
-            let r = root[f] as usize;
-            let flip_parity = u8::from(2 * ones[r] <= size[r]);
-            parity[f] == flip_parity
-        })
-        .collect();
     let mut reverse = vec![false; n];
     if outward {
         let mut six_v = vec![0.0f64; n];
@@ -688,6 +736,74 @@ fn orient(
         }
     }
     Ok(())
+}
+
+/// The lowest face of each face's component, for faces in which every vertex is one fan.
+fn vertex_components(faces: &[[u32; 3]], n_vertices: usize) -> Vec<u32> {
+    let mut uf = Corners::new(n_vertices);
+    for t in faces {
+        uf.union(t[0], t[1]);
+        uf.union(t[0], t[2]);
+    }
+    let mut lowest = vec![NONE; n_vertices];
+    faces
+        .iter()
+        .enumerate()
+        .map(|(f, t)| {
+            let r = uf.find(t[0]) as usize;
+            if lowest[r] == NONE {
+                lowest[r] = f as u32;
+            }
+            lowest[r]
+        })
+        .collect()
+}
+
+/// The lowest face of each face's component and whether the face is flipped (the minority
+/// orientation of its component; on a tie the lowest face keeps its own).
+fn majority_flips(
+    faces: &[[u32; 3]],
+    sides: &[(u32, u32, u32)],
+    groups: &[std::ops::Range<usize>],
+    origin: &[u32],
+) -> Result<(Vec<u32>, Vec<bool>), MeshError> {
+    let n = faces.len();
+    let mut uf = ParityForest::new(n);
+    for g in groups {
+        match g.len() {
+            1 => {}
+            2 => {
+                let (s, p) = (sides[g.start].2, sides[g.start + 1].2);
+                // Two faces traversing the edge the same way need opposite parities.
+                let same = u8::from(side_tail(faces, s) == side_tail(faces, p));
+                let (f, q) = (s / 3, p / 3);
+                if !uf.union(f, q, same) {
+                    return Err(non_orientable(n, sides, groups, origin, q));
+                }
+            }
+            _ => unreachable!("stage 5 leaves at most two faces per edge"),
+        }
+    }
+    // Roots are the lowest face of their component, so per-root tallies index components.
+    let mut parity = vec![0u8; n];
+    let mut root = vec![0u32; n];
+    let mut ones = vec![0usize; n];
+    let mut size = vec![0usize; n];
+    for f in 0..n {
+        let (r, p) = uf.find(f as u32);
+        root[f] = r;
+        parity[f] = p;
+        ones[r as usize] += usize::from(p);
+        size[r as usize] += 1;
+    }
+    let flip = (0..n)
+        .map(|f| {
+            let r = root[f] as usize;
+            let flip_parity = u8::from(2 * ones[r] <= size[r]);
+            parity[f] == flip_parity
+        })
+        .collect();
+    Ok((root, flip))
 }
 
 /// The error for an orientation contradiction found at face `face`: numbers the components
@@ -809,6 +925,115 @@ mod tests {
             .find(|g| g.len() == 3)
             .unwrap();
         assert_eq!(glued_pair(&faces, &sides[g]), (0, 6));
+    }
+
+    /// `soup` with `other` appended as more faces (its vertices renumbered after `soup`'s).
+    fn join(mut soup: TriangleSoup, other: &TriangleSoup) -> TriangleSoup {
+        let base = soup.positions.len() as u32;
+        soup.positions.extend_from_slice(&other.positions);
+        soup.triangles
+            .extend(other.triangles.iter().map(|t| t.map(|v| v + base)));
+        soup
+    }
+
+    /// Manifold and nearly manifold inputs, where the shortcut runs or stops just short of it.
+    fn structured_soups() -> Vec<TriangleSoup> {
+        use crate::generators::{cube, grid, icosphere, mobius_strip, octahedron, torus};
+        let sphere = icosphere(2);
+        let mut out = vec![
+            sphere.clone(),
+            torus(1.0, 0.3, 8, 5),
+            grid(4, 3, 1.0, 1.0, 0.1, 3),
+            mobius_strip(9),
+            join(cube(), &octahedron()),
+        ];
+        // Inside-out second component.
+        let mut inverted = torus(2.0, 0.5, 7, 4);
+        for t in &mut inverted.triangles {
+            t.swap(1, 2);
+        }
+        out.push(join(sphere.clone(), &inverted));
+        // Scattered flipped faces (majority repair), and a flipped majority.
+        for (step, phase) in [(7, 0), (3, 1), (2, 0)] {
+            let mut s = sphere.clone();
+            for (f, t) in s.triangles.iter_mut().enumerate() {
+                if f % step == phase {
+                    t.swap(1, 2);
+                }
+            }
+            out.push(s);
+        }
+        // Duplicate faces, either orientation.
+        let mut s = sphere.clone();
+        let (a, mut b) = (s.triangles[3], s.triangles[10]);
+        b.swap(0, 2);
+        s.triangles.extend([a, b]);
+        out.push(s);
+        // Two closed components touching at one vertex (a bow-tie), and a third face on an edge.
+        let mut s = join(octahedron(), &octahedron());
+        let n = octahedron().positions.len() as u32;
+        for t in &mut s.triangles {
+            for v in t.iter_mut() {
+                if *v == n {
+                    *v = 0;
+                }
+            }
+        }
+        out.push(s);
+        let mut s = sphere;
+        let [a, b, _] = s.triangles[0];
+        s.positions.push([5.0, 5.0, 5.0]);
+        s.triangles.push([a, b, s.positions.len() as u32 - 1]);
+        out.push(s);
+        out
+    }
+
+    #[test]
+    fn orientation_shortcut_gives_the_union_find_result() {
+        for (i, soup) in structured_soups().iter().enumerate() {
+            for (orient, outward, dups, reject) in [
+                (true, true, true, false),
+                (true, false, true, false),
+                (false, false, true, false),
+                (true, true, false, false),
+                (true, true, true, true),
+            ] {
+                let config = CleanConfig {
+                    orient,
+                    outward,
+                    drop_duplicates: dups,
+                    non_manifold: if reject {
+                        NonManifoldPolicy::Reject
+                    } else {
+                        NonManifoldPolicy::Split
+                    },
+                    ..CleanConfig::default()
+                };
+                assert_eq!(
+                    clean_with(soup, &config, true),
+                    clean_with(soup, &config, false),
+                    "soup {i}, {config:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn duplicates_keep_the_first_face_of_each_vertex_set() {
+        let mut faces = vec![
+            [0, 1, 2],
+            [2, 3, 0],
+            [1, 2, 0],
+            [0, 2, 1],
+            [4, 1, 0],
+            [3, 0, 2],
+        ];
+        let mut origin: Vec<u32> = (10..16).collect();
+        let mut report = CleanReport::default();
+        drop_duplicates(&mut faces, &mut origin, 5, &mut report);
+        assert_eq!(faces, vec![[0, 1, 2], [2, 3, 0], [4, 1, 0]]);
+        assert_eq!(origin, vec![10, 11, 14]);
+        assert_eq!(report.duplicate_faces, 3);
     }
 
     #[test]
