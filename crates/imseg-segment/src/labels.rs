@@ -10,6 +10,7 @@
 //! are adjacent when they share an edge (a non-manifold edge makes all its faces pairwise
 //! adjacent).
 
+use rayon::iter::ParallelIterator;
 use rayon::slice::ParallelSliceMut;
 
 use crate::SegmentError;
@@ -191,8 +192,31 @@ impl FaceTopology {
 
 /// The sorted list of `(edge key, face)` for every face corner; groups of equal keys are the
 /// faces around one edge. Keys are `(min, max)` vertex pairs packed into a u64.
+///
+/// A counting sort by the smaller vertex, then a sort of each vertex's few entries (in
+/// parallel): the same list as one comparison sort of all 3·#F entries, in O(#F) for bounded
+/// valence (that sort was most of the face topology's 0.4 s at a million vertices).
 pub(crate) fn sorted_edge_faces(triangles: &[[u32; 3]]) -> Vec<(u64, u32)> {
-    let mut e: Vec<(u64, u32)> = Vec::with_capacity(3 * triangles.len());
+    let n_v = triangles
+        .iter()
+        .flatten()
+        .map(|&v| v as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let lo_of = |t: &[u32; 3], i: usize| t[i].min(t[(i + 1) % 3]) as usize;
+    let mut start = vec![0usize; n_v + 1];
+    for t in triangles {
+        for i in 0..3 {
+            if t[i] != t[(i + 1) % 3] {
+                start[lo_of(t, i) + 1] += 1;
+            }
+        }
+    }
+    for v in 0..n_v {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start;
+    let mut e = vec![(0u64, 0u32); fill[n_v]];
     for (f, t) in triangles.iter().enumerate() {
         for i in 0..3 {
             let (a, b) = (t[i], t[(i + 1) % 3]);
@@ -200,12 +224,14 @@ pub(crate) fn sorted_edge_faces(triangles: &[[u32; 3]]) -> Vec<(u64, u32)> {
                 continue; // a degenerate corner is no edge
             }
             let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-            e.push((((lo as u64) << 32) | hi as u64, f as u32));
+            let slot = &mut fill[lo as usize];
+            e[*slot] = (((lo as u64) << 32) | hi as u64, f as u32);
+            *slot += 1;
         }
     }
-    // Equal elements are identical tuples, so the parallel sort's result does not depend on
-    // the thread count.
-    e.par_sort_unstable();
+    // Entries are distinct tuples, so the order does not depend on the thread count.
+    e.par_chunk_by_mut(|x, y| x.0 >> 32 == y.0 >> 32)
+        .for_each(|run| run.sort_unstable());
     e
 }
 
@@ -598,6 +624,42 @@ mod tests {
         uf.union(2, 3);
         assert_eq!(uf.find(4), 2);
         assert_eq!(uf.compact(), (vec![0, 1, 2, 2, 2], 3));
+    }
+
+    #[test]
+    fn edge_faces_are_the_fully_sorted_list() {
+        // Shared, non-manifold (three faces on 0-1), duplicate and degenerate faces, with
+        // vertex ids that skip numbers.
+        let mut triangles = vec![
+            [0, 1, 2],
+            [1, 0, 3],
+            [0, 1, 7],
+            [2, 1, 3],
+            [3, 1, 2],
+            [4, 4, 5],
+            [9, 2, 0],
+        ];
+        let mut x = 12345u32;
+        for _ in 0..300 {
+            let mut t = [0u32; 3];
+            for v in &mut t {
+                x = x.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                *v = (x >> 16) % 40;
+            }
+            triangles.push(t);
+        }
+        let mut naive = Vec::new();
+        for (f, t) in triangles.iter().enumerate() {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                if a != b {
+                    let (lo, hi) = (a.min(b) as u64, a.max(b) as u64);
+                    naive.push(((lo << 32) | hi, f as u32));
+                }
+            }
+        }
+        naive.sort_unstable();
+        assert_eq!(sorted_edge_faces(&triangles), naive);
     }
 
     #[test]
