@@ -63,6 +63,11 @@ impl Symbolic {
         ordering: FillOrdering,
     ) -> Result<Symbolic, EigenError> {
         let csr = Csr::new(pattern.view(), "matrix to factorize")?;
+        Symbolic::analyze_csr(&csr, ordering)
+    }
+
+    /// [`Symbolic::analyze_with`] of a validated matrix.
+    fn analyze_csr(csr: &Csr<'_>, ordering: FillOrdering) -> Result<Symbolic, EigenError> {
         let n = csr.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &csr.indptr[..], None, csr.indices);
         let nd = match ordering {
@@ -220,7 +225,12 @@ impl Factorization {
     /// definite.
     pub fn new(symbolic: &Symbolic, a: CsMatView<'_, f64>) -> Result<Factorization, EigenError> {
         let csr = Csr::new(a.view(), "matrix to factorize")?;
-        symbolic.same_pattern(&csr)?;
+        Factorization::llt_csr(symbolic, &csr)
+    }
+
+    /// [`Factorization::new`] of a validated matrix.
+    fn llt_csr(symbolic: &Symbolic, csr: &Csr<'_>) -> Result<Factorization, EigenError> {
+        symbolic.same_pattern(csr)?;
         let mut values = vec![0.0; symbolic.inner.len_val()];
         let req = symbolic
             .inner
@@ -263,7 +273,12 @@ impl Factorization {
         a: CsMatView<'_, f64>,
     ) -> Result<Factorization, EigenError> {
         let csr = Csr::new(a.view(), "matrix to factorize")?;
-        symbolic.same_pattern(&csr)?;
+        Factorization::ldlt_csr(symbolic, &csr)
+    }
+
+    /// [`Factorization::new_ldlt`] of a validated matrix.
+    fn ldlt_csr(symbolic: &Symbolic, csr: &Csr<'_>) -> Result<Factorization, EigenError> {
+        symbolic.same_pattern(csr)?;
         let mut values = vec![0.0; symbolic.inner.len_val()];
         let req = symbolic
             .inner
@@ -306,11 +321,42 @@ impl Factorization {
         symbolic: &Symbolic,
         a: CsMatView<'_, f64>,
     ) -> Result<Factorization, EigenError> {
-        match Factorization::new(symbolic, a.view()) {
+        let csr = Csr::new(a.view(), "matrix to factorize")?;
+        Factorization::csr_with_fallback(symbolic, &csr)
+    }
+
+    /// [`Factorization::new_with_fallback`] of a validated matrix.
+    fn csr_with_fallback(symbolic: &Symbolic, csr: &Csr<'_>) -> Result<Factorization, EigenError> {
+        match Factorization::llt_csr(symbolic, csr) {
             Ok(f) => Ok(f),
-            Err(EigenError::Factorization { .. }) => Factorization::new_ldlt(symbolic, a),
+            Err(EigenError::Factorization { .. }) => Factorization::ldlt_csr(symbolic, csr),
             Err(e) => Err(e),
         }
+    }
+
+    /// The factorization of `L − σM` in one call: [`shifted`], [`Symbolic::analyze`] and
+    /// [`Factorization::new_with_fallback`], with `L` and the mass validated once. The shifted
+    /// matrix is symmetric by construction, so checking it again in the analysis and in the
+    /// factorization would only repeat work (each check of a 7M-entry matrix takes about 0.08 s
+    /// on one core at a million vertices).
+    ///
+    /// # Errors
+    /// [`EigenError::InvalidInput`] for an invalid `L`, mass or non-finite `sigma`; as
+    /// [`Factorization::new_with_fallback`] otherwise.
+    pub fn of_shifted(
+        l: CsMatView<'_, f64>,
+        mass: &Mass<'_>,
+        sigma: f64,
+    ) -> Result<Factorization, EigenError> {
+        if !sigma.is_finite() {
+            return Err(EigenError::InvalidInput(format!(
+                "the shift must be finite, got {sigma}"
+            )));
+        }
+        let a = shifted(l, mass, sigma)?;
+        let csr = Csr::unchecked(a.view());
+        let symbolic = Symbolic::analyze_csr(&csr, FillOrdering::Auto)?;
+        Factorization::csr_with_fallback(&symbolic, &csr)
     }
 
     /// Which factorization this is.
@@ -496,6 +542,32 @@ mod tests {
         for i in 0..6 {
             assert!((b.col(0)[i] - x[i]).abs() < 1e-13);
         }
+    }
+
+    #[test]
+    fn of_shifted_is_the_three_step_factorization() {
+        let l = path(30);
+        let m: Vec<f64> = (0..30).map(|i| 1.0 + 0.1 * i as f64).collect();
+        for sigma in [-0.4, 0.7] {
+            let mass = Mass::Diagonal(&m);
+            let a = shifted(l.view(), &mass, sigma).unwrap();
+            let sym = Symbolic::analyze(a.view()).unwrap();
+            let three = Factorization::new_with_fallback(&sym, a.view()).unwrap();
+            let one = Factorization::of_shifted(l.view(), &mass, sigma).unwrap();
+            assert_eq!(one.kind(), three.kind());
+            assert_eq!(one.values, three.values);
+        }
+        // L is still checked: an asymmetric entry and a non-finite shift are refused.
+        let mut bad = path(4);
+        *bad.get_mut(0, 1).unwrap() = -2.0;
+        assert!(matches!(
+            Factorization::of_shifted(bad.view(), &Mass::Identity, -0.1),
+            Err(EigenError::InvalidInput(_))
+        ));
+        assert!(matches!(
+            Factorization::of_shifted(path(4).view(), &Mass::Identity, f64::NAN),
+            Err(EigenError::InvalidInput(_))
+        ));
     }
 
     #[test]

@@ -111,11 +111,7 @@ pub fn lanczos(
         return dense_fallback(&lc, &m, nev, config);
     }
     let (fact, sigma) = match config.shift {
-        Shift::Value(s) => {
-            let a = shifted(l.view(), mass, s)?;
-            let sym = Symbolic::analyze(a.view())?;
-            (Factorization::new_with_fallback(&sym, a.view())?, s)
-        }
+        Shift::Value(s) => (Factorization::of_shifted(l.view(), mass, s)?, s),
         Shift::Auto => {
             let tr_l = lc.trace();
             let tr_m = m.trace();

@@ -47,6 +47,16 @@ impl<'a> Csr<'a> {
                 "{what} must be stored as CSR"
             )));
         }
+        let csr = Csr::unchecked(a);
+        csr.check(what)?;
+        Ok(csr)
+    }
+
+    /// A square CSR matrix taken as it is, for matrices this crate built itself from validated
+    /// input (e.g. [`crate::shifted`]'s `L − σM`), whose checks would only repeat work.
+    pub(crate) fn unchecked(a: CsMatView<'a, f64>) -> Csr<'a> {
+        debug_assert!(a.is_csr() && a.rows() == a.cols());
+        let n = a.rows();
         let (raw, all_indices, all_data) = a.into_raw_storage();
         let (s, e) = (raw[0], raw[n]);
         let indices: &'a [usize] = &all_indices[s..e];
@@ -56,14 +66,12 @@ impl<'a> Csr<'a> {
         } else {
             Cow::Owned(raw.iter().map(|p| p - s).collect())
         };
-        let csr = Csr {
+        Csr {
             n,
             indptr,
             indices,
             data,
-        };
-        csr.check(what)?;
-        Ok(csr)
+        }
     }
 
     /// Validates every row (indices in range and strictly increasing, finite values), then

@@ -10,8 +10,8 @@
 use std::time::Instant;
 
 use imseg_lanczos::{
-    Block, EigenError, Eigenpairs, Factorization, LanczosConfig, Mass, SubspaceConfig, Symbolic,
-    lanczos_with_factorization, shifted, subspace_iteration,
+    Block, EigenError, Eigenpairs, Factorization, LanczosConfig, Mass, SubspaceConfig,
+    lanczos_with_factorization, subspace_iteration,
 };
 use imseg_laplacian::{LaplacianConfig, MassKind, operators};
 use rayon::prelude::*;
@@ -160,9 +160,8 @@ pub fn prepare_fine(
     let t = Instant::now();
     let sigma = weyl_shift(&ops.mass);
     let mass_op = Mass::Diagonal(&ops.mass);
-    let a = shifted(ops.stiffness.view(), &mass_op, sigma).map_err(eig)?;
-    let symbolic = Symbolic::analyze(a.view()).map_err(eig)?;
-    let factorization = Factorization::new_with_fallback(&symbolic, a.view()).map_err(eig)?;
+    let factorization =
+        Factorization::of_shifted(ops.stiffness.view(), &mass_op, sigma).map_err(eig)?;
     timings.push("factorize", t);
     Ok(FineSystem {
         stiffness: ops.stiffness,
