@@ -197,12 +197,7 @@ impl FaceTopology {
 /// parallel): the same list as one comparison sort of all 3·#F entries, in O(#F) for bounded
 /// valence (that sort was most of the face topology's 0.4 s at a million vertices).
 pub(crate) fn sorted_edge_faces(triangles: &[[u32; 3]]) -> Vec<(u64, u32)> {
-    let n_v = triangles
-        .iter()
-        .flatten()
-        .map(|&v| v as usize + 1)
-        .max()
-        .unwrap_or(0);
+    let n_v = vertex_bound(triangles);
     let lo_of = |t: &[u32; 3], i: usize| t[i].min(t[(i + 1) % 3]) as usize;
     let mut start = vec![0usize; n_v + 1];
     for t in triangles {
@@ -233,6 +228,16 @@ pub(crate) fn sorted_edge_faces(triangles: &[[u32; 3]]) -> Vec<(u64, u32)> {
     e.par_chunk_by_mut(|x, y| x.0 >> 32 == y.0 >> 32)
         .for_each(|run| run.sort_unstable());
     e
+}
+
+/// One more than the largest vertex index (0 without faces): the size of a per-vertex table.
+fn vertex_bound(triangles: &[[u32; 3]]) -> usize {
+    triangles
+        .iter()
+        .flatten()
+        .map(|&v| v as usize + 1)
+        .max()
+        .unwrap_or(0)
 }
 
 /// Calls `visit(group)` for every run of faces sharing one edge key (runs of length >= 1).
@@ -292,12 +297,7 @@ pub(crate) fn face_adjacency(triangles: &[[u32; 3]]) -> FaceAdjacency {
 /// # Panics
 /// Never; vertex indices may be any u32 (the vertex table is sized by the largest index).
 pub fn face_components(triangles: &[[u32; 3]]) -> (Vec<u32>, usize) {
-    let n_v = triangles
-        .iter()
-        .flatten()
-        .map(|&v| v as usize + 1)
-        .max()
-        .unwrap_or(0);
+    let n_v = vertex_bound(triangles);
     let mut first_face = vec![u32::MAX; n_v];
     let mut uf = UnionFind::new(triangles.len());
     for (f, t) in triangles.iter().enumerate() {
