@@ -190,7 +190,7 @@ pub fn clean(soup: &TriangleSoup, config: &CleanConfig) -> Result<Cleaned, MeshE
 fn clean_with(
     soup: &TriangleSoup,
     config: &CleanConfig,
-    shortcuts: bool,
+    shortcut: bool,
 ) -> Result<Cleaned, MeshError> {
     let n_in = soup.positions.len();
     let mut report = CleanReport {
@@ -230,7 +230,7 @@ fn clean_with(
             &sides,
             &origin,
             work_origin.len(),
-            shortcuts,
+            shortcut,
             config.outward,
             position,
             &mut report,
