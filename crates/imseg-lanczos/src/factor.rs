@@ -348,15 +348,32 @@ impl Factorization {
         mass: &Mass<'_>,
         sigma: f64,
     ) -> Result<Factorization, EigenError> {
+        let l = Csr::new(l.view(), "L")?;
+        let m = MassOp::new(mass, l.n)?;
+        Factorization::of_shifted_csr(&l, &m, sigma, true)
+    }
+
+    /// [`Factorization::of_shifted`] of a validated `L` and mass: Cholesky, then LDLᵀ when
+    /// `fallback` and the shifted matrix is not positive definite.
+    pub(crate) fn of_shifted_csr(
+        l: &Csr<'_>,
+        m: &MassOp<'_>,
+        sigma: f64,
+        fallback: bool,
+    ) -> Result<Factorization, EigenError> {
         if !sigma.is_finite() {
             return Err(EigenError::InvalidInput(format!(
                 "the shift must be finite, got {sigma}"
             )));
         }
-        let a = shifted(l, mass, sigma)?;
+        let a = shifted_csr(l, m, sigma);
         let csr = Csr::unchecked(a.view());
         let symbolic = Symbolic::analyze_csr(&csr, FillOrdering::Auto)?;
-        Factorization::csr_with_fallback(&symbolic, &csr)
+        if fallback {
+            Factorization::csr_with_fallback(&symbolic, &csr)
+        } else {
+            Factorization::llt_csr(&symbolic, &csr)
+        }
     }
 
     /// Which factorization this is.
@@ -452,22 +469,27 @@ pub fn shifted(
     sigma: f64,
 ) -> Result<CsMat<f64>, EigenError> {
     let l = Csr::new(l.view(), "L")?;
+    let m = MassOp::new(mass, l.n)?;
+    Ok(shifted_csr(&l, &m, sigma))
+}
+
+/// [`shifted`] of a validated `L` and mass.
+fn shifted_csr(l: &Csr<'_>, m: &MassOp<'_>, sigma: f64) -> CsMat<f64> {
     let n = l.n;
-    let m = MassOp::new(mass, n)?;
     let mut indptr = Vec::with_capacity(n + 1);
     let mut indices = Vec::with_capacity(l.indices.len() + n);
     let mut data = Vec::with_capacity(l.indices.len() + n);
     indptr.push(0);
     for r in 0..n {
         let (lc, lv) = l.row(r);
-        let (mc, mv, scale): (&[usize], &[f64], f64) = match &m {
+        let (mc, mv, scale): (&[usize], &[f64], f64) = match m {
             MassOp::Identity(_) | MassOp::Diagonal(_) => (&[], &[], 0.0),
             MassOp::Sparse(c, _) => {
                 let (c, v) = c.row(r);
                 (c, v, 1.0)
             }
         };
-        let diag_m = match &m {
+        let diag_m = match m {
             MassOp::Identity(_) => 1.0,
             MassOp::Diagonal(d) => d[r],
             MassOp::Sparse(..) => 0.0,
@@ -503,7 +525,7 @@ pub fn shifted(
         }
         indptr.push(indices.len());
     }
-    Ok(CsMat::new((n, n), indptr, indices, data))
+    CsMat::new((n, n), indptr, indices, data)
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@
 //! check: it restarts from the converged vectors plus a fresh random block, fills the basis once,
 //! and repeats until a round finds nothing new. Clusters smaller than the block are complete.
 
-use crate::factor::{Factorization, Symbolic, shifted};
+use crate::factor::Factorization;
 use crate::linalg::{
     col_m_norms, mass_mul, nn, orth_against, orthonormalize_block, random_vec, sym_eig,
 };
@@ -111,7 +111,7 @@ pub fn lanczos(
         return dense_fallback(&lc, &m, nev, config);
     }
     let (fact, sigma) = match config.shift {
-        Shift::Value(s) => (Factorization::of_shifted(l.view(), mass, s)?, s),
+        Shift::Value(s) => (Factorization::of_shifted_csr(&lc, &m, s, true)?, s),
         Shift::Auto => {
             let tr_l = lc.trace();
             let tr_m = m.trace();
@@ -121,9 +121,7 @@ pub fn lanczos(
             }
             let mut attempt = 0;
             loop {
-                let a = shifted(l.view(), mass, s)?;
-                let sym = Symbolic::analyze(a.view())?;
-                match Factorization::new(&sym, a.view()) {
+                match Factorization::of_shifted_csr(&lc, &m, s, false) {
                     Ok(f) => break (f, s),
                     Err(e @ EigenError::Factorization { .. }) if attempt >= 6 => return Err(e),
                     Err(EigenError::Factorization { .. }) => {
