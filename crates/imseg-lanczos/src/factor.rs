@@ -8,13 +8,14 @@
 //! CSR matrix *is* its CSC form, so faer reads them without a copy) and names the errors.
 
 use crate::sparse::{Csr, Mass, MassOp};
+use crate::tree_solve::TreeSolve;
 use crate::{Block, EigenError};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymmetricOrdering,
-    factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering, factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, Par, Side};
@@ -46,6 +47,8 @@ pub struct Symbolic {
     inner: Arc<SymbolicCholesky<usize>>,
     indptr: Arc<Vec<usize>>,
     indices: Arc<Vec<usize>>,
+    /// The tree-split schedule of large supernodal factors' solves.
+    tree: Option<Arc<TreeSolve>>,
 }
 
 impl Symbolic {
@@ -68,6 +71,15 @@ impl Symbolic {
 
     /// [`Symbolic::analyze_with`] of a validated matrix.
     fn analyze_csr(csr: &Csr<'_>, ordering: FillOrdering) -> Result<Symbolic, EigenError> {
+        Symbolic::analyze_csr_params(csr, ordering, CholeskySymbolicParams::default())
+    }
+
+    /// [`Symbolic::analyze_csr`] with faer's parameters (tests force the supernodal kernels).
+    fn analyze_csr_params(
+        csr: &Csr<'_>,
+        ordering: FillOrdering,
+        params: CholeskySymbolicParams<'_>,
+    ) -> Result<Symbolic, EigenError> {
         let n = csr.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &csr.indptr[..], None, csr.indices);
         let nd = match ordering {
@@ -92,20 +104,24 @@ impl Symbolic {
             }
             None => SymmetricOrdering::Amd,
         };
-        let inner = factorize_symbolic_cholesky(
-            sym,
-            Side::Lower,
-            faer_ordering,
-            CholeskySymbolicParams::default(),
-        )
-        .map_err(|e| EigenError::Factorization {
-            pivot: None,
-            reason: format!("symbolic analysis failed: {e:?}"),
-        })?;
+        let inner =
+            factorize_symbolic_cholesky(sym, Side::Lower, faer_ordering, params).map_err(|e| {
+                EigenError::Factorization {
+                    pivot: None,
+                    reason: format!("symbolic analysis failed: {e:?}"),
+                }
+            })?;
+        let tree = match inner.raw() {
+            SymbolicCholeskyRaw::Supernodal(sn) if inner.len_val() >= SPLIT_SOLVE_MIN_VALUES => {
+                TreeSolve::plan(sn, inner.perm().map(|p| p.arrays().0)).map(Arc::new)
+            }
+            _ => None,
+        };
         Ok(Symbolic {
             inner: Arc::new(inner),
             indptr: Arc::new(csr.indptr.to_vec()),
             indices: Arc::new(csr.indices.to_vec()),
+            tree,
         })
     }
 
@@ -121,10 +137,7 @@ impl Symbolic {
 
     /// Whether faer chose the supernodal (dense-block) kernels for this pattern.
     pub fn is_supernodal(&self) -> bool {
-        matches!(
-            self.inner.raw(),
-            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
-        )
+        matches!(self.inner.raw(), SymbolicCholeskyRaw::Supernodal(_))
     }
 
     fn view<'a>(&'a self, data: &'a [f64]) -> SparseColMatRef<'a, usize, f64> {
@@ -176,11 +189,13 @@ pub struct Factorization {
     values: Vec<f64>,
     kind: FactorKind,
     scratch: ScratchPool,
+    /// The tree-split solve's permuted block, kept between solves like `scratch`.
+    work: Mutex<Vec<f64>>,
 }
 
-/// Factor size (stored values) from which multi-column solves run as two halves in parallel:
-/// 1M values (8 MB), about a 25k-vertex mesh Laplacian. Below it a solve takes milliseconds and
-/// the halves would mostly add synchronization.
+/// Factor size (stored values) from which solves run as two halves in parallel (tree or column
+/// halves): 1M values (8 MB), about a 25k-vertex mesh Laplacian. Below it a solve takes
+/// milliseconds and the halves would mostly add synchronization.
 const SPLIT_SOLVE_MIN_VALUES: usize = 1 << 20;
 
 /// Solve workspaces kept between solves. faer's solve permutes the right-hand side into a
@@ -251,6 +266,7 @@ impl Factorization {
                 values,
                 kind: FactorKind::Llt,
                 scratch: ScratchPool::default(),
+                work: Mutex::default(),
             }),
             Err(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }) => {
                 let row = symbolic.original_row(index);
@@ -313,6 +329,7 @@ impl Factorization {
             values,
             kind: FactorKind::Ldlt,
             scratch: ScratchPool::default(),
+            work: Mutex::default(),
         })
     }
 
@@ -400,13 +417,31 @@ impl Factorization {
         if rhs.ncols() == 0 {
             return;
         }
-        // A multi-column solve with a large factor is bound by reading the factor from memory;
-        // two halves solved side by side spread that over both cores (measured 1.3–1.5×
-        // faster for 14 columns at 933k vertices, 88M factor values, where faer's own
-        // Par::rayon(2) is 3–4× slower), and since the solve workspaces are kept between solves
-        // also at 50k–134k vertices (2.6M–9.7M values: the refinement 25–30 % faster, a direct
-        // 40-pair band at 50k 10–15 % faster). The split depends on the matrix and the block,
-        // never on the thread count, so results are bit-identical on any pool.
+        // Large Cholesky factors solve along a split elimination tree (`tree_solve`): each core
+        // eliminates half the tree on a row-major copy of the block, 28–30 % faster than the
+        // column halves below for 14 columns at 134k and 933k vertices (9.4M and 78M values).
+        // The column halves (each core solving half the columns with the whole factor; 1.3–1.5×
+        // a sequential solve) remain for LDLᵀ factors and trees that do not split. Both splits
+        // depend on the factor and the block, never on the thread count, so results are
+        // bit-identical on any pool.
+        if let (FactorKind::Llt, Some(tree), SymbolicCholeskyRaw::Supernodal(sn)) =
+            (self.kind, &self.symbolic.tree, self.symbolic.inner.raw())
+        {
+            let need = rhs.nrows() * rhs.ncols();
+            let mut work = self
+                .work
+                .lock()
+                .map(|mut w| std::mem::take(&mut *w))
+                .unwrap_or_default();
+            if work.len() < need {
+                work.resize(need, 0.0);
+            }
+            tree.solve(sn, &self.values, rhs, &mut work);
+            if let Ok(mut w) = self.work.lock() {
+                *w = work;
+            }
+            return;
+        }
         self.solve_blocks(rhs, self.values.len() >= SPLIT_SOLVE_MIN_VALUES);
     }
 
@@ -445,8 +480,9 @@ impl Factorization {
     }
 
     /// Overwrites every column `b` of `rhs` (#V by k) with `A⁻¹ b`. From 1M factor values a
-    /// block of four or more columns is solved as two fixed halves in parallel; the halves depend
-    /// only on the factor and the block, so the result is bit-identical on any thread count.
+    /// Cholesky factor is solved in two halves of its elimination tree side by side (other
+    /// factors: a block of four or more columns in two column halves); the halves depend only on
+    /// the factor and the block, so the result is bit-identical on any thread count.
     /// Panics if `rhs.n_rows() != n` (a caller bug).
     pub fn solve_in_place(&self, rhs: &mut Block) {
         assert_eq!(
@@ -689,5 +725,126 @@ mod tests {
         // Auto keeps AMD at this size.
         let auto = Symbolic::analyze(a.view()).unwrap();
         assert_eq!(auto.factor_len(), amd.factor_len());
+    }
+
+    /// `nx` by `ny` grid Laplacian plus `0.1 I`, as a triplet list offset by `base` rows.
+    fn grid_into(tri: &mut sprs::TriMat<f64>, base: usize, nx: usize, ny: usize) {
+        for y in 0..ny {
+            for x in 0..nx {
+                let i = base + y * nx + x;
+                tri.add_triplet(i, i, 0.1);
+                for (dx, dy) in [(1usize, 0usize), (0, 1)] {
+                    if x + dx < nx && y + dy < ny {
+                        let j = base + (y + dy) * nx + x + dx;
+                        tri.add_triplet(i, j, -1.0);
+                        tri.add_triplet(j, i, -1.0);
+                        tri.add_triplet(i, i, 1.0);
+                        tri.add_triplet(j, j, 1.0);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn tree_split_solve_matches_the_sequential_solve_on_any_pool() {
+        // One grid (a tree) and two disjoint grids (a forest), under both orderings.
+        let one = {
+            let mut tri = sprs::TriMat::new((120 * 110, 120 * 110));
+            grid_into(&mut tri, 0, 120, 110);
+            tri.to_csr::<usize>()
+        };
+        let two = {
+            let n = 90 * 80 + 70 * 100;
+            let mut tri = sprs::TriMat::new((n, n));
+            grid_into(&mut tri, 0, 90, 80);
+            grid_into(&mut tri, 90 * 80, 70, 100);
+            tri.to_csr::<usize>()
+        };
+        for (name, a) in [("grid", &one), ("two grids", &two)] {
+            for ordering in [FillOrdering::Amd, FillOrdering::NestedDissection] {
+                let params = CholeskySymbolicParams {
+                    supernodal_flop_ratio_threshold:
+                        faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
+                    ..Default::default()
+                };
+                let csr = Csr::new(a.view(), "a").unwrap();
+                let mut sym = Symbolic::analyze_csr_params(&csr, ordering, params).unwrap();
+                let SymbolicCholeskyRaw::Supernodal(sn) = sym.inner.raw() else {
+                    panic!("{name}: expected a supernodal factor");
+                };
+                let plan = TreeSolve::plan(sn, sym.inner.perm().map(|p| p.arrays().0))
+                    .unwrap_or_else(|| panic!("{name} {ordering:?}: no tree split"));
+                assert!(
+                    plan.top_rows() < a.rows() / 4,
+                    "{name}: top {}",
+                    plan.top_rows()
+                );
+                let plain = Factorization::new(&sym, a.view()).unwrap();
+                sym.tree = Some(Arc::new(plan));
+                let split = Factorization::new(&sym, a.view()).unwrap();
+                let n = a.rows();
+                let xs: Vec<Vec<f64>> = (0..5)
+                    .map(|j| {
+                        (0..n)
+                            .map(|i| ((i * (j + 3)) as f64 * 0.37).sin())
+                            .collect()
+                    })
+                    .collect();
+                let mut b = Block::zeros(n, 5);
+                for (j, x) in xs.iter().enumerate() {
+                    csr.mul_vec(x, b.col_mut(j));
+                }
+                let mut reference = b.clone();
+                plain.solve_group(reference.mat_mut());
+                let on = |threads: usize| {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .unwrap();
+                    let mut x = b.clone();
+                    pool.install(|| split.solve_in_place(&mut x));
+                    x
+                };
+                let (x1, x2) = (on(1), on(2));
+                for j in 0..5 {
+                    assert_eq!(x1.col(j), x2.col(j), "{name}: thread counts differ");
+                    for i in 0..n {
+                        let (u, r) = (x2.col(j)[i], reference.col(j)[i]);
+                        assert!(
+                            (u - r).abs() < 1e-10,
+                            "{name} {ordering:?}: col {j} row {i}: {u} vs {r}"
+                        );
+                        assert!((u - xs[j][i]).abs() < 1e-8, "{name}: solution off at {i}");
+                    }
+                }
+                // A second solve reuses the kept block; one column works alike.
+                let again = on(2);
+                assert_eq!(again.col(4), x2.col(4));
+                let mut single = Block::zeros(n, 1);
+                single.col_mut(0).copy_from_slice(b.col(2));
+                split.solve_in_place(&mut single);
+                for (u, r) in single.col(0).iter().zip(reference.col(2)) {
+                    assert!((u - r).abs() < 1e-10, "{name}: one-column solve");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_chain_has_no_tree_split() {
+        // The path's elimination tree under the natural order is one chain of supernodes.
+        let a = path(3000);
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold:
+                faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let csr = Csr::new(a.view(), "a").unwrap();
+        let sym = Symbolic::analyze_csr_params(&csr, FillOrdering::Amd, params).unwrap();
+        let SymbolicCholeskyRaw::Supernodal(sn) = sym.inner.raw() else {
+            panic!("expected a supernodal factor");
+        };
+        assert!(TreeSolve::plan(sn, sym.inner.perm().map(|p| p.arrays().0)).is_none());
     }
 }

@@ -20,7 +20,7 @@
 //! it meets the tolerance or lies at the rounding floor of that residual
 //! ([`SolveStats::residual_floor`]). Parallel work is split independently of the thread count
 //! (fixed row chunks of the block kernels with partial sums added in chunk order, fixed halves of
-//! large block solves) and random vectors are seeded, so output is bit-identical on any rayon
+//! the elimination tree or of the columns in large block solves) and random vectors are seeded, so output is bit-identical on any rayon
 //! pool.
 //!
 //! ```
@@ -52,6 +52,7 @@ mod ordering;
 mod residual;
 mod sparse;
 mod subspace;
+mod tree_solve;
 
 pub use block::Block;
 pub use error::EigenError;
