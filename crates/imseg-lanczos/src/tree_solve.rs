@@ -32,8 +32,6 @@ use faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky;
 use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
-const NONE: usize = usize::MAX;
-
 /// Rows per task of the permutations in and out of the work layout.
 const PERMUTE_CHUNK: usize = 8192;
 
@@ -98,10 +96,9 @@ impl TreeSolve {
         for s in 0..ns {
             col_sn[begin[s]..end[s]].fill(s as u32);
         }
-        // Parent: the supernode of the first off-diagonal row. The subtree of `s` must be the
-        // contiguous range ending at `s` (faer postorders its supernodes); checked, not assumed.
-        let mut parent = vec![NONE; ns];
-        let mut size = vec![1usize; ns];
+        // Parent: the supernode of the first off-diagonal row, always a later one (faer orders
+        // supernodes topologically, though not always in postorder: a subtree need not be a
+        // contiguous range, so the bins collect their subtrees explicitly below).
         let mut tree_w = vec![0u64; ns];
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); ns];
         let mut roots = Vec::new();
@@ -114,19 +111,12 @@ impl TreeSolve {
                     if q <= s {
                         return None;
                     }
-                    parent[s] = q;
-                    size[q] += size[s];
                     tree_w[q] += tree_w[s];
                     children[q].push(s);
                 }
                 None => roots.push(s),
             }
         }
-        if (0..ns).any(|s| s + 1 < size[s] || (parent[s] != NONE && size[parent[s]] < size[s] + 1))
-        {
-            return None;
-        }
-        let first = |s: usize| s + 1 - size[s];
         let total: u64 = roots.iter().map(|&r| tree_w[r]).sum();
 
         // Expand the heaviest subtree into its root (to the top) and its children until the two
@@ -167,10 +157,13 @@ impl TreeSolve {
         // Supernodes of each bin in elimination order (subtrees in the factor's order).
         let mut bins: [Vec<u32>; 2] = [Vec::new(), Vec::new()];
         for (b, roots) in bin_roots.iter_mut().enumerate() {
-            roots.sort_unstable();
-            for &r in roots.iter() {
-                bins[b].extend((first(r)..=r).map(|s| s as u32));
+            let mut stack = std::mem::take(roots);
+            while let Some(s) = stack.pop() {
+                bins[b].push(s as u32);
+                stack.extend_from_slice(&children[s]);
             }
+            // Ascending is an elimination order: children come before their parents.
+            bins[b].sort_unstable();
         }
         top.sort_unstable();
         let top: Vec<u32> = top.iter().map(|&s| s as u32).collect();
@@ -200,14 +193,26 @@ impl TreeSolve {
         let pattern: Vec<u32> = rows.iter().map(|&r| col_new[r]).collect();
         let mut local = vec![0u32; ns];
         let mut max_pattern = 0;
-        for s in 0..ns {
-            let p = &pattern[rptr[s]..rptr[s + 1]];
-            // Ancestors inside the bin come first, top rows after, each ascending.
-            if p.windows(2).any(|w| w[0] >= w[1]) {
-                return None;
+        // What the parallel sweeps rely on, checked rather than assumed: every pattern row lies
+        // after the supernode's own rows and either in its own bin or in the top; the rows inside
+        // the bin come first, each part ascending (the top's rows lie in the top).
+        let ranges = [(0, bin1_start), (bin1_start, top_start), (top_start, n)];
+        let parts = [&bins[0], &bins[1], &top];
+        for (part, &(lo, hi)) in parts.iter().zip(&ranges) {
+            for &s in part.iter() {
+                let s = s as usize;
+                let p = &pattern[rptr[s]..rptr[s + 1]];
+                let in_bin = p.partition_point(|&r| (r as usize) < hi);
+                let own_end = start[s] + end[s] - begin[s];
+                let sorted = p.windows(2).all(|w| w[0] < w[1]);
+                let after = p.first().is_none_or(|&r| r as usize >= own_end.max(lo));
+                let rest_in_top = p[in_bin..].iter().all(|&r| r as usize >= top_start);
+                if !(sorted && after && rest_in_top) {
+                    return None;
+                }
+                local[s] = in_bin as u32;
+                max_pattern = max_pattern.max(p.len());
             }
-            local[s] = p.partition_point(|&r| (r as usize) < top_start) as u32;
-            max_pattern = max_pattern.max(p.len());
         }
         let to_work = match perm_fwd {
             Some(fwd) => {
