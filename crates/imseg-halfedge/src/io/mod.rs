@@ -29,6 +29,7 @@
 
 mod atomic;
 mod error;
+mod inflate;
 mod obj;
 mod off;
 mod ply;
@@ -122,8 +123,9 @@ fn open(path: &Path) -> Result<(Box<dyn BufRead>, Option<u64>), ReadError> {
             first: head.iter().take(2).copied().collect(),
         });
     }
+    // Inflated on a thread of its own while the caller parses (`inflate`).
     let decoder = flate2::bufread::MultiGzDecoder::new(reader);
-    Ok((Box::new(BufReader::with_capacity(1 << 16, decoder)), None))
+    Ok((Box::new(inflate::ThreadedReader::new(decoder)?), None))
 }
 
 /// Reads the mesh at `path`, choosing the format from the extension (see [`Format::from_path`])
