@@ -245,6 +245,8 @@ fn run(
     let mut stagnant_checks = 0usize;
     let mut best_excess = f64::INFINITY;
     let mut deflation: Option<Deflation> = None;
+    // The eigendecomposition of H from the last convergence check, while H is unchanged.
+    let mut last_eig: Option<(Vec<f64>, Mat<f64>)> = None;
 
     loop {
         let w = p.ncols();
@@ -254,7 +256,10 @@ fn run(
                 return not_converged(l, m, &v, &h, nb, nev, config, stats);
             }
             stats.restarts += 1;
-            let (theta, s) = sym_eig(h.as_ref().submatrix(0, 0, nb, nb));
+            let (theta, s) = match last_eig.take() {
+                Some(eig) => eig,
+                None => sym_eig(h.as_ref().submatrix(0, 0, nb, nb)),
+            };
             let k = keep.min(nb);
             let sk = top_columns(&s, k);
             let vk = nn(v.as_ref().subcols(0, nb), sk.as_ref());
@@ -268,7 +273,9 @@ fn run(
             nb = k;
         }
 
-        // Expansion: W = T P, orthogonalized against [V, P].
+        // Expansion: W = T P, orthogonalized against [V, P]. It changes H, so a kept
+        // eigendecomposition no longer applies.
+        last_eig = None;
         v.as_mut().subcols_mut(nb, w).copy_from(p.as_ref());
         let mut wblk = mass_mul(m, p.as_ref());
         fact.solve_mat_in_place(wblk.as_mut());
@@ -292,11 +299,14 @@ fn run(
             .copy_from(r.as_ref());
         p = wblk;
 
-        if nb < nev {
+        // Convergence is checked once per restart cycle, when the basis is full (as ARPACK
+        // does), and the restart reuses that check's eigendecomposition of H.
+        if nb < nev || nb + p.ncols() <= max_basis {
             continue;
         }
         // Convergence estimates for the nev largest θ: ‖T y − θ y‖_M = ‖G s‖.
         let (theta, s) = sym_eig(h.as_ref().submatrix(0, 0, nb, nb));
+        last_eig = Some((theta.clone(), s.clone()));
         let sk = top_columns(&s, nev);
         let gs = nn(g.as_ref(), sk.as_ref());
         let mut worst = 0.0f64;
@@ -357,6 +367,7 @@ fn run(
         // Deflation check: keep the converged vectors, drop the (negligible) coupling, and
         // continue from a fresh random block M-orthogonal to them.
         stats.deflation_checks += 1;
+        last_eig = None;
         v.as_mut().subcols_mut(0, nev).copy_from(x.as_ref());
         h.fill(0.0);
         for i in 0..nev {

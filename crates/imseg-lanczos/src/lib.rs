@@ -85,7 +85,8 @@ pub struct SolveStats {
     pub residual_floor: f64,
     /// Subspace iteration: the largest residual among the wanted pairs after each iteration
     /// (entry 0 is the Rayleigh–Ritz of the start block). Lanczos: the largest estimated
-    /// residual among the wanted pairs after each expansion.
+    /// residual among the wanted pairs at each convergence check (once per restart cycle,
+    /// when the basis is full).
     pub residual_history: Vec<f64>,
 }
 
