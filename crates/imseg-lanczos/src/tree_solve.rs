@@ -267,19 +267,23 @@ impl TreeSolve {
             let (x0, x1) = bins.split_at_mut(self.bin1_start * k);
             let mut buf0 = vec![0.0; top_n * k];
             let mut buf1 = vec![0.0; top_n * k];
+            let (b0, b1) = (&self.bins[0][..], &self.bins[1][..]);
+            let b1_start = self.bin1_start;
             rayon::join(
-                || self.forward_bin(sym, values, 0, x0, &mut buf0, k),
-                || self.forward_bin(sym, values, 1, x1, &mut buf1, k),
+                || self.forward(sym, values, b0, 0, x0, &mut buf0, k),
+                || self.forward(sym, values, b1, b1_start, x1, &mut buf1, k),
             );
             for ((x, a), b) in x_top.iter_mut().zip(&buf0).zip(&buf1) {
                 *x = (*x + a) + b;
             }
-            self.sweep_top(sym, values, x_top, k, true);
-            self.sweep_top(sym, values, x_top, k, false);
+            // The top's pattern rows all lie in the top: no buffer, nothing read outside it.
+            let top = &self.top[..];
+            self.forward(sym, values, top, self.top_start, x_top, &mut [], k);
+            self.backward(sym, values, top, self.top_start, x_top, &[], k);
             let x_top = &*x_top;
             rayon::join(
-                || self.backward_bin(sym, values, 0, x0, x_top, k),
-                || self.backward_bin(sym, values, 1, x1, x_top, k),
+                || self.backward(sym, values, b0, 0, x0, x_top, k),
+                || self.backward(sym, values, b1, b1_start, x1, x_top, k),
             );
         }
         self.permute_out(work, rhs);
@@ -347,20 +351,21 @@ impl TreeSolve {
         (ls, p, self.local[s] as usize)
     }
 
-    /// Forward elimination of bin `b` on its rows `x` (row-major, k per row, from the bin's
-    /// first work row); updates of top rows are subtracted into `buf` (top rows by k).
-    fn forward_bin(
+    /// Forward elimination of the supernodes `part` on their rows `x` (row-major, k per row,
+    /// from work row `off`); updates of top rows outside `x` are subtracted into `buf` (top rows
+    /// by k). For the top itself every pattern row is local and `buf` stays untouched.
+    fn forward(
         &self,
         sym: &SymbolicSupernodalCholesky<usize>,
         values: &[f64],
-        b: usize,
+        part: &[u32],
+        off: usize,
         x: &mut [f64],
         buf: &mut [f64],
         k: usize,
     ) {
-        let off = if b == 0 { 0 } else { self.bin1_start };
         let mut tmp = vec![0.0; self.max_pattern * k];
-        for &s in &self.bins[b] {
+        for &s in part {
             let s = s as usize;
             let (ls, p, local) = self.block(sym, values, s);
             let r0 = self.start[s] - off;
@@ -377,19 +382,20 @@ impl TreeSolve {
         }
     }
 
-    /// Backward substitution of bin `b` on its rows `x`, reading the solved top rows `x_top`.
-    fn backward_bin(
+    /// Backward substitution of the supernodes `part` on their rows `x` (from work row `off`),
+    /// reading pattern rows outside `x` from the solved top rows `x_top`.
+    fn backward(
         &self,
         sym: &SymbolicSupernodalCholesky<usize>,
         values: &[f64],
-        b: usize,
+        part: &[u32],
+        off: usize,
         x: &mut [f64],
         x_top: &[f64],
         k: usize,
     ) {
-        let off = if b == 0 { 0 } else { self.bin1_start };
         let mut tmp = vec![0.0; self.max_pattern * k];
-        for &s in self.bins[b].iter().rev() {
+        for &s in part.iter().rev() {
             let s = s as usize;
             let (ls, p, local) = self.block(sym, values, s);
             let t = &mut tmp[..p.len() * k];
@@ -403,47 +409,6 @@ impl TreeSolve {
             }
             let r0 = self.start[s] - off;
             substitute(ls, &mut x[r0 * k..], t, k);
-        }
-    }
-
-    /// The top's forward (`forward`) or backward sweep on its rows `x` alone.
-    fn sweep_top(
-        &self,
-        sym: &SymbolicSupernodalCholesky<usize>,
-        values: &[f64],
-        x: &mut [f64],
-        k: usize,
-        forward: bool,
-    ) {
-        let off = self.top_start;
-        let mut tmp = vec![0.0; self.max_pattern * k];
-        let step = |s: u32, x: &mut [f64], tmp: &mut [f64]| {
-            let s = s as usize;
-            let (ls, p, _) = self.block(sym, values, s);
-            let r0 = self.start[s] - off;
-            if forward {
-                eliminate(ls, &mut x[r0 * k..], tmp, k);
-                for (&r, u) in p.iter().zip(tmp[..p.len() * k].chunks_exact(k)) {
-                    let r = r as usize - off;
-                    sub(&mut x[r * k..(r + 1) * k], u);
-                }
-            } else {
-                let t = &mut tmp[..p.len() * k];
-                for (&r, g) in p.iter().zip(t.chunks_exact_mut(k)) {
-                    let r = r as usize - off;
-                    g.copy_from_slice(&x[r * k..(r + 1) * k]);
-                }
-                substitute(ls, &mut x[r0 * k..], t, k);
-            }
-        };
-        if forward {
-            for &s in &self.top {
-                step(s, x, &mut tmp);
-            }
-        } else {
-            for &s in self.top.iter().rev() {
-                step(s, x, &mut tmp);
-            }
         }
     }
 }
