@@ -847,4 +847,25 @@ mod tests {
         };
         assert!(TreeSolve::plan(sn, sym.inner.perm().map(|p| p.arrays().0)).is_none());
     }
+
+    #[test]
+    fn large_factors_get_a_tree_split_plan() {
+        // The plan is an optimization that may decline (returning None), so a bug that makes it
+        // decline everywhere would only show as lost speed: check that default analyses of a
+        // mesh-like matrix above the threshold get one, under both orderings.
+        let (nx, ny) = (330, 300);
+        let mut tri = sprs::TriMat::new((nx * ny, nx * ny));
+        grid_into(&mut tri, 0, nx, ny);
+        let a: CsMat<f64> = tri.to_csr();
+        for ordering in [FillOrdering::Amd, FillOrdering::NestedDissection] {
+            let sym = Symbolic::analyze_with(a.view(), ordering).unwrap();
+            assert!(sym.is_supernodal() && sym.factor_len() >= SPLIT_SOLVE_MIN_VALUES);
+            let plan = sym.tree.as_ref().expect("a tree-split plan");
+            assert!(
+                plan.top_rows() < nx * ny / 20,
+                "{ordering:?}: top {}",
+                plan.top_rows()
+            );
+        }
+    }
 }
