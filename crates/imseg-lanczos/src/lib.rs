@@ -50,6 +50,7 @@ mod lanczos;
 mod linalg;
 mod ordering;
 mod residual;
+mod separator;
 mod sparse;
 mod subspace;
 mod tree_solve;

@@ -4,13 +4,15 @@
 //! Mesh Laplacians have the graph of a surface. Splitting it by a small vertex separator,
 //! ordering both halves first (recursively) and the separator last confines the fill of each
 //! half to itself (A. George, "Nested dissection of a regular finite element mesh", SIAM J.
-//! Numer. Anal. 10, 1973). The separators here are breadth-first level sets from a
-//! pseudo-peripheral vertex (George & Liu, *Computer Solution of Large Sparse Positive Definite
-//! Systems*, 1981, ch. 8): on a surface a level set is a closed curve of O(√n) vertices. Leaves
-//! of at most [`LEAF`] vertices are ordered by faer's AMD. Measured on the pencils of the
-//! pipeline (BENCHMARKS.md): 12–13 % less fill than AMD on the whole matrix at 537k and 933k
-//! vertices, ordering in about half the time, and no gain at 134k, hence the size threshold of
-//! [`crate::FillOrdering::Auto`].
+//! Numer. Anal. 10, 1973). The separators of the top levels (subgraphs of at least
+//! [`MULTILEVEL_MIN`] vertices) are multilevel ones ([`crate::separator`]); below, breadth-first
+//! level sets from a pseudo-peripheral vertex (George & Liu, *Computer Solution of Large Sparse
+//! Positive Definite Systems*, 1981, ch. 8): on a surface a level set is a closed curve of
+//! O(√n) vertices, nearly as short as the best cut and several times cheaper to find. Leaves
+//! of at most [`LEAF`] vertices are ordered by faer's AMD. Measured on the 933k-vertex pencil
+//! of the pipeline (`examples/orderings`, BENCHMARKS.md sections 12–13): 0.807× the fill of
+//! AMD (level sets alone with 2000-vertex leaves 0.868×, with 500-vertex leaves 0.847×), and no
+//! gain at 134k, hence the size threshold of [`crate::FillOrdering::Auto`].
 //!
 //! Only the graph is read (no coordinates, no values). The two halves of every split are
 //! ordered independently (in parallel above a size) into fixed slots of the output, so the
@@ -20,7 +22,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMatRef;
 
 /// Subgraphs of at most this many vertices are ordered by AMD instead of dissected further.
-pub(crate) const LEAF: usize = 2000;
+pub(crate) const LEAF: usize = 500;
 
 /// Each side of a separator keeps at least this fraction of the vertices (the separator is the
 /// smallest level set that allows it).
@@ -29,10 +31,35 @@ const MIN_SIDE: f64 = 0.3;
 /// Subgraphs larger than this have their two halves ordered in parallel.
 const PARALLEL_MIN: usize = 20_000;
 
+/// Subgraphs of at least this many vertices get a multilevel separator ([`crate::separator`])
+/// instead of a level set: at 933k rows the top two levels (three separators) bring the fill
+/// from 0.847× to 0.807× that of AMD for 0.07 s more ordering time, while multilevel
+/// separators all the way down (0.76×) took 2.4 s instead of 0.6 s (BENCHMARKS.md, sections
+/// 12–13).
+pub(crate) const MULTILEVEL_MIN: usize = 300_000;
+
 /// An undirected graph in compressed adjacency form, no self loops.
 struct Graph {
     start: Vec<usize>,
     adj: Vec<u32>,
+}
+
+impl crate::separator::Weighted for Graph {
+    fn n(&self) -> usize {
+        Graph::n(self)
+    }
+    fn nbrs(&self, v: usize) -> &[u32] {
+        Graph::nbrs(self, v)
+    }
+    fn edge_weight(&self, _v: usize, _k: usize) -> u32 {
+        1
+    }
+    fn vertex_weight(&self, _v: usize) -> u32 {
+        1
+    }
+    fn edges(&self, v: usize) -> impl Iterator<Item = (u32, u32)> + '_ {
+        Graph::nbrs(self, v).iter().map(|&w| (w, 1))
+    }
 }
 
 impl Graph {
@@ -76,6 +103,16 @@ impl Graph {
 /// CSC, full storage; the diagonal is ignored): `order[k]` is the row eliminated k-th. `None`
 /// when the matrix is too large for 32-bit vertex ids.
 pub(crate) fn nested_dissection(indptr: &[usize], indices: &[usize]) -> Option<Vec<usize>> {
+    nested_dissection_with(indptr, indices, MULTILEVEL_MIN)
+}
+
+/// [`nested_dissection`] with multilevel separators for subgraphs of at least
+/// `multilevel_min` vertices (tests lower it to reach the multilevel path on small graphs).
+pub(crate) fn nested_dissection_with(
+    indptr: &[usize],
+    indices: &[usize],
+    multilevel_min: usize,
+) -> Option<Vec<usize>> {
     let n = indptr.len().checked_sub(1)?;
     if n >= u32::MAX as usize {
         return None;
@@ -95,12 +132,12 @@ pub(crate) fn nested_dissection(indptr: &[usize], indices: &[usize]) -> Option<V
     let graph = Graph { start, adj };
     let ids: Vec<u32> = (0..n as u32).collect();
     let mut order = vec![0u32; n];
-    dissect(&graph, &ids, &mut order);
+    dissect(&graph, &ids, &mut order, multilevel_min);
     Some(order.into_iter().map(|v| v as usize).collect())
 }
 
 /// Writes the elimination order of `g` (vertex labels `ids`) into `out`.
-fn dissect(g: &Graph, ids: &[u32], out: &mut [u32]) {
+fn dissect(g: &Graph, ids: &[u32], out: &mut [u32], multilevel_min: usize) {
     let n = g.n();
     if n <= LEAF {
         leaf_order(g, ids, out);
@@ -111,9 +148,34 @@ fn dissect(g: &Graph, ids: &[u32], out: &mut [u32]) {
     if bfs(g, 0, &mut level, &mut queue) < n {
         // Several components need no separator: each is ordered on its own, in order of its
         // lowest vertex.
-        components(g, ids, level, queue, out);
+        components(g, ids, level, queue, out, multilevel_min);
         return;
     }
+    // Multilevel separators where they pay: the top levels, whose separators become the
+    // largest dense blocks of the factor; level sets below, where they are nearly as good and
+    // several times cheaper.
+    let part = if n >= multilevel_min {
+        crate::separator::separate(g)
+    } else {
+        level_set_separator(g, level, queue)
+    };
+    let n_sep = part.iter().filter(|&&p| p == 2).count();
+    let n_low = part.iter().filter(|&&p| p == 0).count();
+    if n_sep == 0 || n_low == 0 || n_low + n_sep == n {
+        // No useful split (e.g. a star): order the whole subgraph as a leaf.
+        leaf_order(g, ids, out);
+        return;
+    }
+    let (halves, separator) = out.split_at_mut(n - n_sep);
+    for (slot, v) in separator.iter_mut().zip((0..n).filter(|&v| part[v] == 2)) {
+        *slot = ids[v];
+    }
+    split(g, ids, &part, halves, multilevel_min);
+}
+
+/// The breadth-first level-set separator: parts 0 (below), 1 (above), 2 (the level).
+fn level_set_separator(g: &Graph, mut level: Vec<u32>, mut queue: Vec<u32>) -> Vec<u8> {
+    let n = g.n();
     // Pseudo-peripheral start: restart from a minimum-degree vertex of the last level while
     // the eccentricity grows.
     let mut ecc = level[queue[n - 1] as usize];
@@ -174,24 +236,20 @@ fn dissect(g: &Graph, ids: &[u32], out: &mut [u32]) {
             part[v] = 0;
         }
     }
-    let n_sep = part.iter().filter(|&&p| p == 2).count();
-    let n_low = part.iter().filter(|&&p| p == 0).count();
-    if n_sep == 0 || n_low == 0 || n_low + n_sep == n {
-        // No useful split (e.g. a star): order the whole subgraph as a leaf.
-        leaf_order(g, ids, out);
-        return;
-    }
-    let (halves, separator) = out.split_at_mut(n - n_sep);
-    for (slot, v) in separator.iter_mut().zip((0..n).filter(|&v| part[v] == 2)) {
-        *slot = ids[v];
-    }
-    split(g, ids, &part, halves);
+    part
 }
 
 /// Orders each connected component of `g` into consecutive slots of `out`. `level` and
 /// `queue` hold a breadth-first search from vertex 0 (reused for the others). One pass builds
 /// every component's subgraph, so many small components cost O(n), not O(n) each.
-fn components(g: &Graph, ids: &[u32], mut level: Vec<u32>, mut queue: Vec<u32>, out: &mut [u32]) {
+fn components(
+    g: &Graph,
+    ids: &[u32],
+    mut level: Vec<u32>,
+    mut queue: Vec<u32>,
+    out: &mut [u32],
+    multilevel_min: usize,
+) {
     let n = g.n();
     let mut comp = vec![u32::MAX; n];
     let mut sizes = Vec::new();
@@ -237,21 +295,24 @@ fn components(g: &Graph, ids: &[u32], mut level: Vec<u32>, mut queue: Vec<u32>, 
     let mut rest = out;
     for (sub, sub_ids) in &parts {
         let (here, later) = rest.split_at_mut(sub.n());
-        dissect(sub, sub_ids, here);
+        dissect(sub, sub_ids, here, multilevel_min);
         rest = later;
     }
 }
 
 /// Orders parts 0 and 1 of `g` into consecutive slots of `out` (part 0 first).
-fn split(g: &Graph, ids: &[u32], part: &[u8], out: &mut [u32]) {
+fn split(g: &Graph, ids: &[u32], part: &[u8], out: &mut [u32], multilevel_min: usize) {
     let (ga, ia) = g.induced(ids, part, 0);
     let (gb, ib) = g.induced(ids, part, 1);
     let (oa, ob) = out.split_at_mut(ga.n());
     if g.n() > PARALLEL_MIN {
-        rayon::join(|| dissect(&ga, &ia, oa), || dissect(&gb, &ib, ob));
+        rayon::join(
+            || dissect(&ga, &ia, oa, multilevel_min),
+            || dissect(&gb, &ib, ob, multilevel_min),
+        );
     } else {
-        dissect(&ga, &ia, oa);
-        dissect(&gb, &ib, ob);
+        dissect(&ga, &ia, oa, multilevel_min);
+        dissect(&gb, &ib, ob, multilevel_min);
     }
 }
 
@@ -347,10 +408,20 @@ mod tests {
             .all(|&v| v < seen.len() && !std::mem::replace(&mut seen[v], true))
     }
 
+    /// The pipeline's threshold (level sets at these sizes) and one that puts multilevel
+    /// separators at every level above 1000 vertices.
+    const THRESHOLDS: [usize; 2] = [MULTILEVEL_MIN, 1000];
+
     #[test]
     fn orders_every_vertex_once_and_puts_a_separator_last() {
+        for t in THRESHOLDS {
+            top_separator_is_small(t);
+        }
+    }
+
+    fn top_separator_is_small(multilevel_min: usize) {
         let (ip, ix) = grid(120, 100);
-        let order = nested_dissection(&ip, &ix).unwrap();
+        let order = nested_dissection_with(&ip, &ix, multilevel_min).unwrap();
         assert_eq!(order.len(), 12_000);
         assert!(is_permutation(&order));
         // The last vertices eliminated form the top separator: removing them disconnects the
@@ -395,9 +466,11 @@ mod tests {
             ix.extend(ix1[ip1[i]..ip1[i + 1]].iter().map(|&j| j + m));
             ip.push(ix.len());
         }
-        let order = nested_dissection(&ip, &ix).unwrap();
-        assert_eq!(order.len(), 2 * m);
-        assert!(is_permutation(&order));
+        for t in THRESHOLDS {
+            let order = nested_dissection_with(&ip, &ix, t).unwrap();
+            assert_eq!(order.len(), 2 * m);
+            assert!(is_permutation(&order));
+        }
 
         let n = 5000;
         let mut ip = vec![0];
@@ -412,7 +485,11 @@ mod tests {
             }
             ip.push(ix.len());
         }
-        assert!(is_permutation(&nested_dissection(&ip, &ix).unwrap()));
+        for t in THRESHOLDS {
+            assert!(is_permutation(
+                &nested_dissection_with(&ip, &ix, t).unwrap()
+            ));
+        }
         assert_eq!(nested_dissection(&[0, 1], &[0]).unwrap(), vec![0]);
         assert_eq!(nested_dissection(&[0], &[]).unwrap(), Vec::<usize>::new());
         assert_eq!(nested_dissection(&[], &[]), None);
@@ -426,7 +503,7 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| nested_dissection(&ip, &ix).unwrap())
+                .install(|| THRESHOLDS.map(|t| nested_dissection_with(&ip, &ix, t).unwrap()))
         };
         assert_eq!(run(1), run(2));
     }
