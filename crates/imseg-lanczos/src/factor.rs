@@ -30,9 +30,10 @@ pub enum FillOrdering {
     Auto,
     /// Approximate minimum degree (faer's AMD).
     Amd,
-    /// Nested dissection on the matrix graph (breadth-first level-set separators, AMD on
-    /// leaves of up to 2000 rows). On mesh Laplacians from ~500k rows: 12–13 % less fill
-    /// than AMD, found in about half the time, so a faster factorization and faster solves.
+    /// Nested dissection on the matrix graph (multilevel separators for subgraphs of at least
+    /// 300k rows, breadth-first level sets below, AMD on leaves of up to 500 rows). On the
+    /// 933k-row pencil of the pipeline: 0.807× the fill of AMD, so a faster factorization and
+    /// faster solves.
     NestedDissection,
 }
 
