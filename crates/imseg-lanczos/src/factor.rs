@@ -728,6 +728,18 @@ mod tests {
         assert_eq!(auto.factor_len(), amd.factor_len());
     }
 
+    /// The analysis of `a` with faer's supernodal kernels forced (small test matrices would
+    /// otherwise get the simplicial ones, which the tree split does not apply to).
+    fn analyze_supernodal(a: &CsMat<f64>, ordering: FillOrdering) -> Symbolic {
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold:
+                faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let csr = Csr::new(a.view(), "a").unwrap();
+        Symbolic::analyze_csr_params(&csr, ordering, params).unwrap()
+    }
+
     /// `nx` by `ny` grid Laplacian plus `0.1 I`, as a triplet list offset by `base` rows.
     fn grid_into(tri: &mut sprs::TriMat<f64>, base: usize, nx: usize, ny: usize) {
         for y in 0..ny {
@@ -764,13 +776,7 @@ mod tests {
         };
         for (name, a) in [("grid", &one), ("two grids", &two)] {
             for ordering in [FillOrdering::Amd, FillOrdering::NestedDissection] {
-                let params = CholeskySymbolicParams {
-                    supernodal_flop_ratio_threshold:
-                        faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
-                    ..Default::default()
-                };
-                let csr = Csr::new(a.view(), "a").unwrap();
-                let mut sym = Symbolic::analyze_csr_params(&csr, ordering, params).unwrap();
+                let mut sym = analyze_supernodal(a, ordering);
                 let SymbolicCholeskyRaw::Supernodal(sn) = sym.inner.raw() else {
                     panic!("{name}: expected a supernodal factor");
                 };
@@ -785,6 +791,7 @@ mod tests {
                 sym.tree = Some(Arc::new(plan));
                 let split = Factorization::new(&sym, a.view()).unwrap();
                 let n = a.rows();
+                let csr = Csr::new(a.view(), "a").unwrap();
                 let xs: Vec<Vec<f64>> = (0..5)
                     .map(|j| {
                         (0..n)
@@ -836,13 +843,7 @@ mod tests {
     fn a_chain_has_no_tree_split() {
         // The path's elimination tree under the natural order is one chain of supernodes.
         let a = path(3000);
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold:
-                faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
-        };
-        let csr = Csr::new(a.view(), "a").unwrap();
-        let sym = Symbolic::analyze_csr_params(&csr, FillOrdering::Amd, params).unwrap();
+        let sym = analyze_supernodal(&a, FillOrdering::Amd);
         let SymbolicCholeskyRaw::Supernodal(sn) = sym.inner.raw() else {
             panic!("expected a supernodal factor");
         };

@@ -57,9 +57,6 @@ impl crate::separator::Weighted for Graph {
     fn vertex_weight(&self, _v: usize) -> u32 {
         1
     }
-    fn edges(&self, v: usize) -> impl Iterator<Item = (u32, u32)> + '_ {
-        Graph::nbrs(self, v).iter().map(|&w| (w, 1))
-    }
 }
 
 impl Graph {

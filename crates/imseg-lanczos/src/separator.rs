@@ -13,6 +13,9 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
+/// No vertex (an unmatched mate, an unmatched matching partner).
+const NONE: u32 = u32::MAX;
+
 /// Coarsening stops at this many vertices.
 const COARSEST: usize = 120;
 
@@ -43,7 +46,12 @@ pub(crate) trait Weighted {
     /// Weight of vertex `v`.
     fn vertex_weight(&self, v: usize) -> u32;
     /// Neighbours of `v` with the weights of the edges to them.
-    fn edges(&self, v: usize) -> impl Iterator<Item = (u32, u32)> + '_;
+    fn edges(&self, v: usize) -> impl Iterator<Item = (u32, u32)> + '_ {
+        let nbrs = self.nbrs(v);
+        nbrs.iter()
+            .enumerate()
+            .map(move |(k, &w)| (w, self.edge_weight(v, k)))
+    }
 }
 
 /// A coarse graph: vertex weights count fine vertices, edge weights fine edges.
@@ -239,7 +247,6 @@ fn node_refine<G: Weighted>(g: &G, part: &mut [u8], max_side: u64) {
 /// Coarse vertices are numbered in order of their lower fine vertex.
 fn coarsen<G: Weighted>(g: &G) -> (Coarse, Vec<u32>) {
     let n = g.n();
-    const NONE: u32 = u32::MAX;
     let mut mate = vec![NONE; n];
     // Blocks of consecutive vertices are visited along a fixed stride coprime to their count
     // (about a golden-ratio step), which scatters the matching over the graph instead of
@@ -492,7 +499,6 @@ fn refine<G: Weighted>(g: &G, part: &mut [u8], max_side: u64) {
 /// edges (maximum matching by augmenting paths, then König's construction) becomes part 2.
 fn vertex_cover<G: Weighted>(g: &G, part: &mut [u8]) {
     let n = g.n();
-    const NONE: u32 = u32::MAX;
     // Side-0 endpoints of cut edges, in id order.
     let left: Vec<u32> = (0..n as u32)
         .filter(|&v| {
@@ -552,7 +558,6 @@ fn augment<G: Weighted>(
     visited: &mut [u32],
     stamp: u32,
 ) -> bool {
-    const NONE: u32 = u32::MAX;
     // Left vertices with their next neighbour index; `path[i]` is the right vertex leading
     // from `stack[i]` to `stack[i + 1]`.
     let mut stack: Vec<(u32, usize)> = vec![(u, 0)];
@@ -610,9 +615,6 @@ mod tests {
         }
         fn vertex_weight(&self, _v: usize) -> u32 {
             1
-        }
-        fn edges(&self, v: usize) -> impl Iterator<Item = (u32, u32)> + '_ {
-            self.0[v].iter().map(|&w| (w, 1))
         }
     }
 

@@ -1,5 +1,7 @@
 //! Times multi-column block solves with the factorization the refinement uses (`L − σM`, σ the
-//! Weyl shift): median and minimum over REPS solves (default 7).
+//! Weyl shift): median and minimum over REPS solves (default 7). The pencil is built on the
+//! file's vertex order; the pipeline reorders vertices along a Morton curve first, which
+//! `examples/orderings` reproduces (one solve per ordering and repetition there).
 //! Run: `REPS=9 cargo run --release -p imseg-segment --example solve_bench -- MESH [COLUMNS]`
 #![allow(clippy::print_stdout)]
 use imseg_halfedge::{CleanConfig, clean, io};
