@@ -156,6 +156,18 @@ fn pruning_never_changes_the_result() {
                 (fast.iterations, fast.converged),
                 (slow.iterations, slow.converged)
             );
+            assert_eq!(
+                slow.distance_evaluations,
+                slow.iterations * k * pts.len() / 3
+            );
+            if k > 1 {
+                assert!(
+                    2 * fast.distance_evaluations < slow.distance_evaluations,
+                    "k = {k}: pruning saved too little ({} of {})",
+                    fast.distance_evaluations,
+                    slow.distance_evaluations
+                );
+            }
         }
     }
 }
