@@ -403,6 +403,7 @@ impl State {
         self.drift += largest * (1.0 + 1e-9) + self.margin.eta;
     }
 }
+
 /// Per-chunk changes to the cluster accumulators (allocated only if a point of the chunk moved).
 struct Delta {
     sums: Vec<f64>,
@@ -483,11 +484,10 @@ fn nearest_two(p: &[f64], t: &Transposed) -> (usize, f64, f64) {
 }
 
 /// One assignment pass; returns the number of points that changed cluster and the number of
-/// point-to-centroid distances computed. With `prune`, a
-/// point is looked at only when its key (see [`State`]) no longer certifies its centroid, and
-/// its distances to all centroids are computed only when the exact distance to its own
-/// centroid does not either. Accumulator changes are collected per fixed chunk and merged in
-/// chunk order.
+/// point-to-centroid distances computed. With `prune`, a point is looked at only when its key
+/// (see [`State`]) no longer certifies its centroid, and its distances to all centroids are
+/// computed only when the exact distance to its own centroid does not either. Accumulator
+/// changes are collected per fixed chunk and merged in chunk order.
 #[allow(clippy::too_many_arguments)]
 fn assign(
     points: &[f64],
