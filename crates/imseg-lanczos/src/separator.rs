@@ -508,9 +508,12 @@ fn vertex_cover<G: Weighted>(g: &G, part: &mut [u8]) {
     let mut match_of = vec![NONE; n];
     let mut visited = vec![0u32; n];
     let mut stamp = 0u32;
+    let mut matched = 0usize;
     for &u in &left {
         stamp += 1;
-        augment(g, part, u, &mut match_of, &mut visited, stamp);
+        if augment(g, part, u, &mut match_of, &mut visited, stamp) {
+            matched += 1;
+        }
     }
     // Z: reachable from unmatched left vertices by alternating paths.
     let mut in_z = vec![false; n];
@@ -536,20 +539,27 @@ fn vertex_cover<G: Weighted>(g: &G, part: &mut [u8]) {
         }
     }
     // Cover: left vertices outside Z, right vertices inside Z.
+    let mut cover = 0usize;
     for &u in &left {
         if !in_z[u as usize] {
             part[u as usize] = 2;
+            cover += 1;
         }
     }
     for v in 0..n {
         if part[v] == 1 && in_z[v] {
             part[v] = 2;
+            cover += 1;
         }
     }
+    // König: the cover of a maximum matching has exactly its size (Kuhn's one search per left
+    // vertex finds a maximum matching); a larger cover would mean a broken search.
+    debug_assert_eq!(cover, matched, "vertex cover larger than the matching");
 }
 
 /// One augmenting-path search (depth first, iterative) from the left vertex `u`; `visited`
-/// marks right vertices seen in this search (`stamp`).
+/// marks right vertices seen in this search (`stamp`). Returns whether it augmented the
+/// matching.
 fn augment<G: Weighted>(
     g: &G,
     part: &[u8],
