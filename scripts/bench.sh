@@ -7,7 +7,8 @@
 #
 # Environment: CARGO_TARGET_DIR (default target/), BENCH_OUT (default
 # ${TMPDIR:-/tmp}/imseg-bench: logs and the subdivided meshes written as PLY, about 120 MB),
-# PEER_PYTHON (default /work/pyenv/bin/python), PEER_SPHERE (the peer's 655k-vertex icosphere
+# PEER_PYTHON (default /work/pyenv/bin/python; the peer part stops with exit code 2 and the
+# set-up commands when it cannot import the peer's packages), PEER_SPHERE (the peer's 655k-vertex icosphere
 # OFF from ../shared/peers/make_meshes.py; compared when the file exists).
 # Results are printed as Markdown; BENCHMARKS.md holds one full run.
 set -euo pipefail
@@ -86,6 +87,13 @@ EOF
 fi
 
 if want peer; then
+    if ! "$PEER_PYTHON" -c 'import numpy, scipy, trimesh, igl' 2>/dev/null; then
+        echo "scripts/bench.sh peer: $PEER_PYTHON cannot import the peer's packages (numpy, scipy, trimesh, igl)." >&2
+        echo "Set PEER_PYTHON, or build the environment once:" >&2
+        echo "  apt-get install libsuitesparse-dev   # for scikit-sparse (CHOLMOD)" >&2
+        echo "  python3 -m venv /work/pyenv && /work/pyenv/bin/pip install -r ../shared/peers/requirements.txt" >&2
+        exit 2
+    fi
     cargo build -j 2 --release -p imseg 2>"$OUT/build-imseg.stderr" || { cat "$OUT/build-imseg.stderr"; exit 1; }
     echo; echo "## Python peer (pyseg.py --k 10 --proxy 2000; its solver, CHOLMOD when scikit-sparse is installed, is in the table) vs imseg segment -k 10"
     meshes=("$DATA/psb_dev/off/1.off" "$DATA/odedstein_meshes/koala/koala.obj.gz"
