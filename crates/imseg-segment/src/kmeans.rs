@@ -369,6 +369,11 @@ struct State {
     /// The point's lower bound on the distances to the other centroids plus the `drift` when
     /// it was set: the bound now is `lo_shift − drift`.
     lo_shift: Vec<f64>,
+    /// The runner-up centroid of the point's last full search.
+    runner_up: Vec<u32>,
+    /// Like `lo_shift`, for the centroids other than the point's own and its runner-up: with
+    /// it a point between two clusters is decided by two distances instead of k.
+    lo3_shift: Vec<f64>,
     /// Sum over the centroid updates so far of the largest centroid move.
     drift: f64,
     margin: Margin,
@@ -386,6 +391,8 @@ impl State {
             labels: vec![0; n],
             key: vec![f64::NEG_INFINITY; n],
             lo_shift: vec![0.0; n],
+            runner_up: vec![0; n],
+            lo3_shift: vec![0.0; n],
             drift: 0.0,
             margin: Margin::new(scale),
             sums: vec![0.0; k * d],
@@ -429,7 +436,7 @@ impl Delta {
     }
 }
 
-/// Centroids transposed for [`nearest_two`]: coordinate-major, `d` rows of `k` rounded up to
+/// Centroids transposed for [`nearest_three`]: coordinate-major, `d` rows of `k` rounded up to
 /// a multiple of [`LANES`] entries, the padding at +∞ (never nearer than a real centroid).
 struct Transposed {
     values: Vec<f64>,
@@ -437,7 +444,7 @@ struct Transposed {
     k: usize,
 }
 
-/// Centroids per group in [`nearest_two`].
+/// Centroids per group in [`nearest_three`].
 const LANES: usize = 4;
 
 impl Transposed {
@@ -453,13 +460,14 @@ impl Transposed {
     }
 }
 
-/// Nearest and second-nearest centroid of `p` by squared distance (ties to the lowest index).
-/// [`LANES`] centroids at a time from the transposed table, so the sums of a group are
+/// Nearest centroid of `p` by squared distance (ties to the lowest index), its distance, the
+/// runner-up and its distance, and the third-smallest distance. [`LANES`] centroids at a time from the transposed table, so the sums of a group are
 /// independent (they vectorize and hide the additions' latency); each distance is still summed
 /// over the coordinates in order, so the values are those of [`dist2`].
 #[inline]
-fn nearest_two(p: &[f64], t: &Transposed) -> (usize, f64, f64) {
-    let (mut best, mut best_d, mut second_d) = (0usize, f64::INFINITY, f64::INFINITY);
+fn nearest_three(p: &[f64], t: &Transposed) -> Nearest {
+    let (mut best, mut best_d, mut second, mut second_d, mut third_d) =
+        (0usize, f64::INFINITY, 0usize, f64::INFINITY, f64::INFINITY);
     for g in (0..t.width).step_by(LANES) {
         let mut s = [0.0f64; LANES];
         for (j, &x) in p.iter().enumerate() {
@@ -472,22 +480,39 @@ fn nearest_two(p: &[f64], t: &Transposed) -> (usize, f64, f64) {
         }
         for (i, dd) in s.into_iter().enumerate().take(t.k.saturating_sub(g)) {
             if dd < best_d {
-                second_d = best_d;
+                (third_d, second_d, second) = (second_d, best_d, best);
                 best_d = dd;
                 best = g + i;
             } else if dd < second_d {
-                second_d = dd;
+                (third_d, second_d, second) = (second_d, dd, g + i);
+            } else if dd < third_d {
+                third_d = dd;
             }
         }
     }
-    (best, best_d, second_d)
+    Nearest {
+        best,
+        best_d,
+        second,
+        second_d,
+        third_d,
+    }
+}
+
+/// What [`nearest_three`] finds (squared distances).
+struct Nearest {
+    best: usize,
+    best_d: f64,
+    second: usize,
+    second_d: f64,
+    third_d: f64,
 }
 
 /// One assignment pass; returns the number of points that changed cluster and the number of
 /// point-to-centroid distances computed. With `prune`, a point is looked at only when its key
-/// (see [`State`]) no longer certifies its centroid, and its distances to all centroids are
-/// computed only when the exact distance to its own centroid does not either. Accumulator
-/// changes are collected per fixed chunk and merged in chunk order.
+/// (see [`State`]) no longer certifies its centroid; then its exact distance to its own
+/// centroid, then to its runner-up, and its distances to all centroids only when neither
+/// decides. Accumulator changes are collected per fixed chunk and merged in chunk order.
 #[allow(clippy::too_many_arguments)]
 fn assign(
     points: &[f64],
@@ -522,42 +547,76 @@ fn assign(
         .zip(state.labels.par_chunks_mut(CHUNK_POINTS))
         .zip(state.key.par_chunks_mut(CHUNK_POINTS))
         .zip(state.lo_shift.par_chunks_mut(CHUNK_POINTS))
+        .zip(state.runner_up.par_chunks_mut(CHUNK_POINTS))
+        .zip(state.lo3_shift.par_chunks_mut(CHUNK_POINTS))
         .enumerate()
-        .map(|(c, (((chunk, lab), key), lo_shift))| {
-            let mut delta: Option<Delta> = None;
-            let mut changed = 0;
-            let mut evals = 0;
-            for (j, p) in chunk.chunks_exact(d).enumerate() {
-                if check && key[j] > drift {
-                    continue;
-                }
-                let old = lab[j] as usize;
-                if check {
-                    evals += 1;
-                    let up = dist2(p, &centroids[old * d..(old + 1) * d]).sqrt();
-                    let lo = (lo_shift[j] - drift).max(2.0 * half_sep[old] - up);
-                    if margin.certainly_below(up, lo) {
-                        (key[j], lo_shift[j]) = margin.schedule(drift, up, lo);
+        .map(
+            |(c, (((((chunk, lab), key), lo_shift), runner_up), lo3_shift))| {
+                let mut delta: Option<Delta> = None;
+                let mut changed = 0;
+                let mut evals = 0;
+                for (j, p) in chunk.chunks_exact(d).enumerate() {
+                    if check && key[j] > drift {
                         continue;
                     }
-                }
-                evals += k;
-                let (best, best_d, second_d) = nearest_two(p, &table);
-                (key[j], lo_shift[j]) = margin.schedule(drift, best_d.sqrt(), second_d.sqrt());
-                if first || best != old {
-                    let i = c * CHUNK_POINTS + j;
-                    let w = weights.map_or(1.0, |w| w[i]);
-                    let dl = delta.get_or_insert_with(|| Delta::new(k, d));
-                    if !first {
-                        dl.add(old, p, w, -1.0);
-                        changed += 1;
+                    let old = lab[j] as usize;
+                    let mut decided = None;
+                    if check {
+                        evals += 1;
+                        let own = &centroids[old * d..(old + 1) * d];
+                        let up2 = dist2(p, own);
+                        let up = up2.sqrt();
+                        let lo = (lo_shift[j] - drift).max(2.0 * half_sep[old] - up);
+                        if margin.certainly_below(up, lo) {
+                            (key[j], lo_shift[j]) = margin.schedule(drift, up, lo);
+                            continue;
+                        }
+                        // The runner-up of the last search and a bound on the rest: if the nearer
+                        // of the two is certainly nearer than every other centroid, it is the label
+                        // plain Lloyd would give (ties between the two to the lower index).
+                        evals += 1;
+                        let b = runner_up[j] as usize;
+                        let ub2 = dist2(p, &centroids[b * d..(b + 1) * d]);
+                        let lo3 = lo3_shift[j] - drift;
+                        let ((w, w2), (o, o2)) = if ub2 < up2 || (ub2 == up2 && b < old) {
+                            ((b, ub2), (old, up2))
+                        } else {
+                            ((old, up2), (b, ub2))
+                        };
+                        if margin.certainly_below(w2.sqrt(), lo3) {
+                            let lo_w = o2.sqrt().min(lo3);
+                            (key[j], lo_shift[j]) = margin.schedule(drift, w2.sqrt(), lo_w);
+                            runner_up[j] = o as u32;
+                            decided = Some(w);
+                        }
                     }
-                    dl.add(best, p, w, 1.0);
-                    lab[j] = best as u32;
+                    let best = match decided {
+                        Some(w) => w,
+                        None => {
+                            evals += k;
+                            let f = nearest_three(p, &table);
+                            (key[j], lo_shift[j]) =
+                                margin.schedule(drift, f.best_d.sqrt(), f.second_d.sqrt());
+                            runner_up[j] = f.second as u32;
+                            lo3_shift[j] = f.third_d.sqrt() + drift;
+                            f.best
+                        }
+                    };
+                    if first || best != old {
+                        let i = c * CHUNK_POINTS + j;
+                        let w = weights.map_or(1.0, |w| w[i]);
+                        let dl = delta.get_or_insert_with(|| Delta::new(k, d));
+                        if !first {
+                            dl.add(old, p, w, -1.0);
+                            changed += 1;
+                        }
+                        dl.add(best, p, w, 1.0);
+                        lab[j] = best as u32;
+                    }
                 }
-            }
-            (delta, changed, evals)
-        })
+                (delta, changed, evals)
+            },
+        )
         .collect();
     let (mut changed, mut evaluations) = (0, 0);
     for (delta, c, e) in deltas {
@@ -676,7 +735,7 @@ mod tests {
     }
 
     #[test]
-    fn transposed_distances_equal_dist2_for_every_k() {
+    fn nearest_three_matches_a_sort_of_dist2_for_every_k() {
         // k = 1..=9 covers full groups, partial groups and the +∞ padding; the points include
         // exact ties (a point halfway between two centroids, and duplicated centroids).
         let d = 3;
@@ -700,19 +759,22 @@ mod tests {
                 pts.extend_from_slice(&mid);
             }
             for p in pts.chunks_exact(d) {
-                let mut want = (0usize, f64::INFINITY, f64::INFINITY);
-                for (c, cen) in centroids.chunks_exact(d).enumerate() {
-                    let dd = dist2(p, cen);
-                    if dd < want.1 {
-                        want = (c, dd, want.1);
-                    } else if dd < want.2 {
-                        want.2 = dd;
-                    }
+                // Stable sort by distance: ties keep the lower index first.
+                let mut by: Vec<(f64, usize)> = centroids
+                    .chunks_exact(d)
+                    .enumerate()
+                    .map(|(c, cen)| (dist2(p, cen), c))
+                    .collect();
+                by.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let at = |i: usize| by.get(i).map_or(f64::INFINITY, |e| e.0);
+                let got = nearest_three(p, &table);
+                assert_eq!(got.best, by[0].1, "k = {k}");
+                assert_eq!(got.best_d.to_bits(), at(0).to_bits(), "k = {k}");
+                assert_eq!(got.second_d.to_bits(), at(1).to_bits(), "k = {k}");
+                if k >= 2 {
+                    assert_eq!(got.second, by[1].1, "k = {k}");
                 }
-                let got = nearest_two(p, &table);
-                assert_eq!(got.0, want.0, "k = {k}");
-                assert_eq!(got.1.to_bits(), want.1.to_bits(), "k = {k}");
-                assert_eq!(got.2.to_bits(), want.2.to_bits(), "k = {k}");
+                assert_eq!(got.third_d.to_bits(), at(2).to_bits(), "k = {k}");
             }
         }
     }
