@@ -461,9 +461,10 @@ impl Transposed {
 }
 
 /// Nearest centroid of `p` by squared distance (ties to the lowest index), its distance, the
-/// runner-up and its distance, and the third-smallest distance. [`LANES`] centroids at a time from the transposed table, so the sums of a group are
-/// independent (they vectorize and hide the additions' latency); each distance is still summed
-/// over the coordinates in order, so the values are those of [`dist2`].
+/// runner-up and its distance, and the third-smallest distance. [`LANES`] centroids at a time
+/// from the transposed table, so the sums of a group are independent (they vectorize and hide
+/// the additions' latency); each distance is still summed over the coordinates in order, so the
+/// values are those of [`dist2`].
 #[inline]
 fn nearest_three(p: &[f64], t: &Transposed) -> Nearest {
     let (mut best, mut best_d, mut second, mut second_d, mut third_d) =
