@@ -114,7 +114,7 @@ pub fn kmeans(
 ///
 /// Cost: O(n·k·d) per pass at worst, parallel over fixed chunks (see the module docs); with
 /// [`KMeansConfig::prune`] most points of the later passes cost one comparison (Igea's 134k
-/// vertices at k = 10: 6 % of plain Lloyd's distances over 114 passes).
+/// vertices at k = 10: 4 % of plain Lloyd's distances over 114 passes, 6.3M of 153M).
 ///
 /// # Errors
 /// [`SegmentError::ZeroDimension`], [`SegmentError::RaggedPoints`], [`SegmentError::Empty`],
