@@ -29,7 +29,8 @@ pub enum Operator {
 /// Options of [`compute_band`].
 ///
 /// `Default`: 40 eigenvalues, mixed-Voronoi mass, the generalized operator, a 2000-vertex QEM
-/// proxy for meshes above 3000 vertices (the paper's settings), Lanczos defaults.
+/// proxy for meshes above 3000 vertices (the paper's settings), Lanczos defaults (residual
+/// tolerance `1e-10` on the mesh itself, `1e-7` on a proxy).
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct BandConfig {
@@ -47,8 +48,15 @@ pub struct BandConfig {
     pub force_full: bool,
     /// Decimation backend.
     pub decimator: Decimator,
-    /// Eigen-solver options.
+    /// Eigen-solver options. Their `tol` applies when the band is solved on the mesh itself
+    /// (its eigenvectors are then the ones the segmentation uses).
     pub lanczos: LanczosConfig,
+    /// Residual tolerance of the band when it is solved on a proxy (default `1e-7`). Those
+    /// pairs only rank the gaps and seed the full-resolution refinement, which corrects them
+    /// to its own tolerance; an eigenvalue's error is of the order of its residual squared,
+    /// so the band agrees with a `1e-10` solve to about `1e-13` relative while the solver
+    /// needs fewer restarts (BENCHMARKS.md, section 15).
+    pub proxy_tol: f64,
     /// When the solver stops at its restart cap short of `lanczos.tol`, its pairs are still
     /// used if every residual is at most this (default `1e-6`); above it the band fails.
     pub accept_residual: f64,
@@ -65,6 +73,7 @@ impl Default for BandConfig {
             force_full: false,
             decimator: Decimator::Qem,
             lanczos: LanczosConfig::default(),
+            proxy_tol: 1e-7,
             accept_residual: 1e-6,
         }
     }
@@ -123,11 +132,16 @@ pub fn compute_band(
     } else {
         None
     };
-    let (p, t, which) = match &proxy {
-        Some(d) => (&d.positions[..], &d.triangles[..], "proxy"),
-        None => (positions, triangles, "full"),
+    let (p, t, which, tol) = match &proxy {
+        Some(d) => (
+            &d.positions[..],
+            &d.triangles[..],
+            "proxy",
+            config.proxy_tol,
+        ),
+        None => (positions, triangles, "full", config.lanczos.tol),
     };
-    let pairs = solve_band(p, t, config, which, &mut timings)?;
+    let pairs = solve_band(p, t, config, tol, which, &mut timings)?;
     Ok(Band {
         pairs,
         solved_vertices: p.len(),
@@ -149,14 +163,23 @@ pub fn band_on_mesh(
     config: &BandConfig,
     timings: &mut Timings,
 ) -> Result<Eigenpairs, PipelineError> {
-    solve_band(positions, triangles, config, "full", timings)
+    solve_band(
+        positions,
+        triangles,
+        config,
+        config.lanczos.tol,
+        "full",
+        timings,
+    )
 }
 
-/// Assembles the operator of `config.operator` on one mesh and solves for the band.
+/// Assembles the operator of `config.operator` on one mesh and solves for the band to the
+/// residual tolerance `tol`.
 fn solve_band(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
     config: &BandConfig,
+    tol: f64,
     which: &'static str,
     timings: &mut Timings,
 ) -> Result<Eigenpairs, PipelineError> {
@@ -171,8 +194,10 @@ fn solve_band(
             "the band must hold at least one eigenvalue".into(),
         ));
     }
+    let mut lanczos_config = config.lanczos.clone();
+    lanczos_config.tol = tol;
     let solve =
-        |l: &sprs::CsMat<f64>, mass: Mass<'_>| match lanczos(l.view(), &mass, nev, &config.lanczos)
+        |l: &sprs::CsMat<f64>, mass: Mass<'_>| match lanczos(l.view(), &mass, nev, &lanczos_config)
         {
             // The band only ranks gaps and seeds the refinement: pairs that stopped a little short
             // of the (strict) solver tolerance are still accurate to many digits, so they are
@@ -220,4 +245,45 @@ fn solve_band(
     };
     timings.push("band", t);
     Ok(pairs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn proxy_band_at_its_looser_tolerance_keeps_the_eigenvalues() {
+        // 5000 vertices: decimated to the 2000-vertex proxy.
+        let soup = imseg_halfedge::generators::torus(1.0, 0.35, 100, 50);
+        let loose = BandConfig::default();
+        assert!(loose.uses_proxy(soup.n_vertices()));
+        assert!(loose.proxy_tol > loose.lanczos.tol);
+        let mut strict = loose.clone();
+        strict.proxy_tol = strict.lanczos.tol;
+        let a = compute_band(&soup.positions, &soup.triangles, &loose).unwrap();
+        let b = compute_band(&soup.positions, &soup.triangles, &strict).unwrap();
+        assert_eq!(a.solved_vertices, b.solved_vertices);
+        assert!(
+            a.pairs
+                .residuals
+                .iter()
+                .all(|&r| r <= loose.accept_residual)
+        );
+        // An eigenvalue's error goes with its residual squared: the looser solve changes the
+        // band far below anything a gap ranking could notice.
+        for (i, (x, y)) in a.eigenvalues().iter().zip(b.eigenvalues()).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-10 * y.abs().max(1e-3),
+                "λ_{i}: {x} at {:e} against {y} at {:e}",
+                loose.proxy_tol,
+                strict.proxy_tol
+            );
+        }
+        assert!(
+            a.pairs.stats.operator_applications < b.pairs.stats.operator_applications,
+            "the looser tolerance saves solves: {} against {}",
+            a.pairs.stats.operator_applications,
+            b.pairs.stats.operator_applications
+        );
+    }
 }
