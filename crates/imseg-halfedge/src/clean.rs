@@ -504,13 +504,18 @@ impl Corners {
     }
 
     /// Joins the corners of two faces glued along sides `s` and `p` (same undirected edge).
+    /// Side `3f + i` runs from corner `3f + i` to the next corner of its face, so the corners
+    /// follow from the side ids and one comparison of the tails (faces hold three distinct
+    /// vertices after stage 3).
     fn glue(&mut self, faces: &[[u32; 3]], s: u32, p: u32) {
-        let (f, g) = ((s / 3) as usize, (p / 3) as usize);
-        for k in 0..2 {
-            let v = faces[f][((s % 3) as usize + k) % 3];
-            let cf = corner_of(faces, f, v);
-            let cg = corner_of(faces, g, v);
-            self.union(cf, cg);
+        let next = |c: u32| c - c % 3 + (c % 3 + 1) % 3;
+        let (s_head, p_head) = (next(s), next(p));
+        if side_tail(faces, s) == side_tail(faces, p) {
+            self.union(s, p);
+            self.union(s_head, p_head);
+        } else {
+            self.union(s, p_head);
+            self.union(s_head, p);
         }
     }
 }
@@ -1052,5 +1057,33 @@ mod tests {
         split_fans(&mut faces, &mut uf, &mut origin);
         assert_eq!(faces, [[0, 1, 2], [5, 3, 4]]);
         assert_eq!(origin, vec![0, 1, 2, 3, 4, 0]);
+    }
+
+    #[test]
+    fn glue_joins_the_corners_of_the_shared_vertices() {
+        // Every pair of sides on one edge, same or opposite direction, non-manifold fans
+        // included: the corners joined are those holding the edge's two vertices.
+        for soup in structured_soups() {
+            let faces = &soup.triangles;
+            let sides = sorted_sides(faces, soup.positions.len());
+            for g in edge_groups(&sides) {
+                for a in g.clone() {
+                    for b in g.clone() {
+                        let (s, p) = (sides[a].2, sides[b].2);
+                        let mut uf = Corners::new(3 * faces.len());
+                        uf.glue(faces, s, p);
+                        let (f, h) = ((s / 3) as usize, (p / 3) as usize);
+                        for v in [sides[a].0, sides[a].1] {
+                            let (cf, ch) = (corner_of(faces, f, v), corner_of(faces, h, v));
+                            assert_eq!(uf.find(cf), uf.find(ch), "sides {s} {p}, vertex {v}");
+                        }
+                        let joined = (0..3 * faces.len() as u32)
+                            .filter(|&c| uf.find(c) != c)
+                            .count();
+                        assert_eq!(joined, if f == h { 0 } else { 2 }, "sides {s} {p}");
+                    }
+                }
+            }
+        }
     }
 }
