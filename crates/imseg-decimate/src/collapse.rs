@@ -132,6 +132,10 @@ pub(crate) fn vertex_quadrics(
     quadric
 }
 
+/// The faces around one vertex, inline up to a valence of 10: the link and flip checks read
+/// these lists for every candidate, and an inline list saves the pointer chase to the heap.
+type FaceList = smallvec::SmallVec<[u32; 10]>;
+
 /// Why an edge cannot be collapsed now.
 enum Reject {
     Link,
@@ -148,7 +152,7 @@ pub(crate) struct Collapser<'c> {
     verts: Vec<Vert>,
     faces: Vec<[u32; 3]>,
     face_alive: Vec<bool>,
-    vertex_faces: Vec<Vec<u32>>,
+    vertex_faces: Vec<FaceList>,
     vertex_alive: Vec<bool>,
     boundary: Vec<bool>,
     /// Vertices that never move (empty: none); see [`Collapser::from_state`].
@@ -203,9 +207,9 @@ impl<'c> Collapser<'c> {
     ) -> Self {
         let n = verts.len();
         let incidence = crate::topology::VertexFaces::new(n, &faces);
-        let vertex_faces: Vec<Vec<u32>> = (0..n)
+        let vertex_faces: Vec<FaceList> = (0..n)
             .into_par_iter()
-            .map(|v| incidence.of(v).to_vec())
+            .map(|v| FaceList::from_slice(incidence.of(v)))
             .collect();
         let mut c = Self {
             config,
