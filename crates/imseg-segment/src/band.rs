@@ -57,8 +57,9 @@ pub struct BandConfig {
     /// so the band agrees with a `1e-10` solve to about `1e-13` relative while the solver
     /// needs fewer restarts (BENCHMARKS.md, section 15).
     pub proxy_tol: f64,
-    /// When the solver stops at its restart cap short of `lanczos.tol`, its pairs are still
-    /// used if every residual is at most this (default `1e-6`); above it the band fails.
+    /// When the solver stops at its restart cap short of its tolerance (`lanczos.tol`, or
+    /// `proxy_tol` on a proxy), its pairs are still used if every residual is at most this
+    /// (default `1e-6`); above it the band fails.
     pub accept_residual: f64,
 }
 
