@@ -114,7 +114,7 @@ pub fn kmeans(
 ///
 /// Cost: O(n·k·d) per pass at worst, parallel over fixed chunks (see the module docs); with
 /// [`KMeansConfig::prune`] most points of the later passes cost one comparison (Igea's 134k
-/// vertices at k = 10: 4 % of plain Lloyd's distances over 114 passes, 6.3M of 153M).
+/// vertices at k = 10: 3.6 % of plain Lloyd's distances over 114 passes, 5.6M of 153M).
 ///
 /// # Errors
 /// [`SegmentError::ZeroDimension`], [`SegmentError::RaggedPoints`], [`SegmentError::Empty`],
@@ -340,31 +340,34 @@ impl Margin {
     fn certainly_below(self, u: f64, m: f64) -> bool {
         u * (1.0 + 1e-9) + self.eta < m * (1.0 - 1e-9)
     }
-    /// `(key, lo_shift)` of a point whose own distance is `u` and whose other distances are at
-    /// least `m` at drift `drift` (see [`State`]): the key is where `certainly_below` would
-    /// stop holding for the loosened bounds, less `eta` for the rounding of this sum.
+    /// `(key, lo_shift)` of a point in cluster `c` whose own distance is `u` and whose other
+    /// distances are at least `m`, when the cluster's clock (see [`State`]) reads `clock` and
+    /// the drift `drift`: the key is the clock reading at which `certainly_below` would stop
+    /// holding for the loosened bounds, less `eta` for the rounding of these sums.
     #[inline]
-    fn schedule(self, drift: f64, u: f64, m: f64) -> (f64, f64) {
+    fn schedule(self, clock: f64, drift: f64, u: f64, m: f64) -> (f64, f64) {
         let slack = m * (1.0 - 1e-9) - (u * (1.0 + 1e-9) + self.eta);
-        (drift + 0.5 * slack - self.eta, m + drift)
+        (clock + slack - self.eta, m + drift)
     }
 }
 
 /// Per-point assignment state: Hamerly's bounds (G. Hamerly, "Making k-means even faster",
 /// SDM 2010) in a lazy form. After a point's distances are looked at, `u` (its distance to its
-/// own centroid) and `l` (a lower bound on its distance to every other centroid) are known; each
-/// later centroid update moves every centroid by at most the update's largest move, so after
-/// centroid moves adding up to `D` the point's own distance is at most `u + D` and the others'
-/// at least `l − D`, and its label cannot change while `2D < l − u`. With `drift` the running
-/// sum of the largest moves, a point therefore needs no look until `drift` passes its `key =
-/// drift_then + (l − u)/2`: a pass reads one number per settled point, and late passes, where
-/// few points are near a boundary, touch only those few (Hamerly's form updates two bounds per
-/// point and pass).
+/// own centroid) and `l` (a lower bound on its distance to every other centroid) are known.
+/// Later, when the point's own centroid has moved by `D_c` in all and every centroid by at most
+/// `D` (the sum of each update's largest move), its own distance is at most `u + D_c` and the
+/// others' at least `l − D`, so its label cannot change while `D_c + D < l − u`. Each cluster
+/// therefore keeps a clock, its own summed moves plus the `drift` (the summed largest moves),
+/// and a point needs no look until its cluster's clock passes its `key = clock_then + l − u`:
+/// a pass reads one number per settled point and one clock per cluster, and late passes, where
+/// few points are near a boundary and most centroids barely move, touch only those few
+/// (Hamerly's form updates two bounds per point and pass).
 /// The per-cluster sums are kept up to date incrementally: only points that change cluster
 /// touch them, so a pass in which few points move does not stream the whole point array.
 struct State {
     labels: Vec<u32>,
-    /// The `drift` at which the point must be looked at again (−∞: at the next pass).
+    /// The reading of its cluster's clock at which the point must be looked at again (−∞: at
+    /// the next pass).
     key: Vec<f64>,
     /// The point's lower bound on the distances to the other centroids plus the `drift` when
     /// it was set: the bound now is `lo_shift − drift`.
@@ -376,6 +379,8 @@ struct State {
     lo3_shift: Vec<f64>,
     /// Sum over the centroid updates so far of the largest centroid move.
     drift: f64,
+    /// Per cluster, the sum of its centroid's moves so far.
+    own_drift: Vec<f64>,
     margin: Margin,
     /// Per-cluster weighted coordinate sums, `k × d`.
     sums: Vec<f64>,
@@ -394,6 +399,7 @@ impl State {
             runner_up: vec![0; n],
             lo3_shift: vec![0.0; n],
             drift: 0.0,
+            own_drift: vec![0.0; k],
             margin: Margin::new(scale),
             sums: vec![0.0; k * d],
             mass: vec![0.0; k],
@@ -401,13 +407,22 @@ impl State {
         }
     }
 
-    /// After centroids moved from `old` to `new`: adds the largest move to the drift (see the
-    /// type's docs), plus the margin's slack for the rounding of the moves and of the sum.
+    /// After centroids moved from `old` to `new`: adds each move to its cluster's drift and the
+    /// largest to the drift (see the type's docs), each with the margin's slack for the
+    /// rounding of the moves and of the sums.
     fn schedule_loosening(&mut self, old: &[f64], new: &[f64], d: usize, k: usize) {
-        let largest = (0..k)
-            .map(|c| dist2(&old[c * d..(c + 1) * d], &new[c * d..(c + 1) * d]).sqrt())
-            .fold(0.0f64, f64::max);
+        let mut largest = 0.0f64;
+        for c in 0..k {
+            let moved = dist2(&old[c * d..(c + 1) * d], &new[c * d..(c + 1) * d]).sqrt();
+            self.own_drift[c] += moved * (1.0 + 1e-9) + self.margin.eta;
+            largest = largest.max(moved);
+        }
         self.drift += largest * (1.0 + 1e-9) + self.margin.eta;
+    }
+
+    /// Each cluster's clock: its own summed moves plus the drift.
+    fn clocks(&self) -> Vec<f64> {
+        self.own_drift.iter().map(|&o| o + self.drift).collect()
     }
 }
 
@@ -542,6 +557,7 @@ fn assign(
     let table = Transposed::new(centroids, d, k);
     let margin = state.margin;
     let drift = state.drift;
+    let clock = state.clocks();
     let check = prune && !first;
     let deltas: Vec<(Option<Delta>, usize, usize)> = points
         .par_chunks(CHUNK_POINTS * d)
@@ -557,7 +573,7 @@ fn assign(
                 let mut changed = 0;
                 let mut evals = 0;
                 for (j, p) in chunk.chunks_exact(d).enumerate() {
-                    if check && key[j] > drift {
+                    if check && key[j] > clock[lab[j] as usize] {
                         continue;
                     }
                     let old = lab[j] as usize;
@@ -569,7 +585,7 @@ fn assign(
                         let up = up2.sqrt();
                         let lo = (lo_shift[j] - drift).max(2.0 * half_sep[old] - up);
                         if margin.certainly_below(up, lo) {
-                            (key[j], lo_shift[j]) = margin.schedule(drift, up, lo);
+                            (key[j], lo_shift[j]) = margin.schedule(clock[old], drift, up, lo);
                             continue;
                         }
                         // The runner-up of the last search and a bound on the rest: if the nearer
@@ -586,7 +602,8 @@ fn assign(
                         };
                         if margin.certainly_below(w2.sqrt(), lo3) {
                             let lo_w = o2.sqrt().min(lo3);
-                            (key[j], lo_shift[j]) = margin.schedule(drift, w2.sqrt(), lo_w);
+                            (key[j], lo_shift[j]) =
+                                margin.schedule(clock[w], drift, w2.sqrt(), lo_w);
                             runner_up[j] = o as u32;
                             decided = Some(w);
                         }
@@ -596,8 +613,12 @@ fn assign(
                         None => {
                             evals += k;
                             let f = nearest_three(p, &table);
-                            (key[j], lo_shift[j]) =
-                                margin.schedule(drift, f.best_d.sqrt(), f.second_d.sqrt());
+                            (key[j], lo_shift[j]) = margin.schedule(
+                                clock[f.best],
+                                drift,
+                                f.best_d.sqrt(),
+                                f.second_d.sqrt(),
+                            );
                             runner_up[j] = f.second as u32;
                             lo3_shift[j] = f.third_d.sqrt() + drift;
                             f.best
