@@ -340,10 +340,10 @@ impl Margin {
     fn certainly_below(self, u: f64, m: f64) -> bool {
         u * (1.0 + 1e-9) + self.eta < m * (1.0 - 1e-9)
     }
-    /// `(key, lo_shift)` of a point in cluster `c` whose own distance is `u` and whose other
-    /// distances are at least `m`, when the cluster's clock (see [`State`]) reads `clock` and
-    /// the drift `drift`: the key is the clock reading at which `certainly_below` would stop
-    /// holding for the loosened bounds, less `eta` for the rounding of these sums.
+    /// `(key, lo_shift)` of a point whose own distance is `u` and whose other distances are at
+    /// least `m`, when its cluster's clock (see [`State`]) reads `clock` and the drift is
+    /// `drift`: the key is the clock reading at which `certainly_below` would stop holding for
+    /// the loosened bounds, less `eta` for the rounding of these sums.
     #[inline]
     fn schedule(self, clock: f64, drift: f64, u: f64, m: f64) -> (f64, f64) {
         let slack = m * (1.0 - 1e-9) - (u * (1.0 + 1e-9) + self.eta);
