@@ -218,6 +218,11 @@ pub struct BandOptions {
     /// Decimation backend for the proxy.
     #[arg(long, value_enum, default_value_t = DecimatorArg::Qem)]
     pub decimator: DecimatorArg,
+    /// Residual tolerance of the band's eigen-solve on the proxy (on the mesh itself the
+    /// solver's 1e-10 applies). The proxy's pairs only rank gaps and seed the refinement;
+    /// 1e-10 reproduces the strict solve of earlier versions.
+    #[arg(long, default_value = "1e-7")]
+    pub proxy_tol: f64,
 }
 
 /// `imseg spectrum`.

@@ -156,3 +156,32 @@ fn a_proxy_too_small_for_the_band_is_refused() {
     assert_eq!(code, 2);
     assert!(err.contains("--proxy 3") && err.contains("band"), "{err}");
 }
+
+#[test]
+fn proxy_tol_sets_the_proxy_band_tolerance() {
+    let band = |tol: &str| {
+        let (code, out, err) = run(imseg()
+            .args(["spectrum", "--json", "--proxy-tol", tol])
+            .arg(cat()));
+        assert_eq!(code, 0, "{err}");
+        json(&out)
+    };
+    let (strict, loose) = (band("1e-10"), band("1e-7"));
+    let applications = |v: &serde_json::Value| v["solver"]["operator_applications"].as_u64();
+    assert!(
+        applications(&loose) < applications(&strict),
+        "{loose} against {strict}"
+    );
+    let values = |v: &serde_json::Value| -> Vec<f64> {
+        serde_json::from_value(v["eigenvalues"].clone()).unwrap()
+    };
+    for (x, y) in values(&loose).iter().zip(values(&strict)) {
+        assert!(
+            (x - y).abs() <= 1e-10 * y.abs().max(1e-3),
+            "{x} against {y}"
+        );
+    }
+    let (code, _, err) = run(imseg().args(["spectrum", "--proxy-tol", "0"]).arg(cat()));
+    assert_eq!(code, 2);
+    assert!(err.contains("--proxy-tol"), "{err}");
+}

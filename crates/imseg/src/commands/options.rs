@@ -48,6 +48,12 @@ pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
             b.band.max(4)
         )));
     }
+    if !(b.proxy_tol.is_finite() && b.proxy_tol > 0.0 && b.proxy_tol < 1.0) {
+        return Err(input(format!(
+            "--proxy-tol must be in (0, 1), not {}",
+            b.proxy_tol
+        )));
+    }
     let mut c = BandConfig::default();
     c.n_eigen = b.band;
     c.mass = mass(b.mass);
@@ -55,5 +61,6 @@ pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
     c.proxy_threshold = b.proxy_threshold;
     c.force_full = b.full;
     c.decimator = decimator(b.decimator);
+    c.proxy_tol = b.proxy_tol;
     Ok(c)
 }
