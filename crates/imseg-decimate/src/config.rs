@@ -28,7 +28,7 @@ pub enum Decimator {
 ///
 /// `Default`: `target = Vertices(2000)`, `boundary_weight = 10.0`,
 /// `min_triangle_quality = 0.1`, `flip_threshold = 0.2`, `optimal_placement = true`,
-/// `decimator = Qem`, `partition_min_vertices = 50_000`.
+/// `decimator = Qem`, `partition_min_vertices = 32_000`.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct DecimateConfig {
@@ -61,8 +61,10 @@ pub struct DecimateConfig {
     /// the whole mesh continues to the target (see the crate README). It runs only when an
     /// eighth of the mesh is at least twice the target (the largest target, for levels). The
     /// result is a valid decimation with the same guarantees, deterministic on any thread
-    /// count, but not collapse-for-collapse the single queue's. Default `50_000`;
-    /// `usize::MAX` disables it.
+    /// count, but not collapse-for-collapse the single queue's. Default `32_000`: sixteen
+    /// times the default target, the smallest mesh whose eighth is twice it (on one core the
+    /// phase was as fast or faster than the single queue from 35k to 50k vertices, see the
+    /// crate README); `usize::MAX` disables it.
     pub partition_min_vertices: usize,
 }
 
@@ -75,7 +77,7 @@ impl Default for DecimateConfig {
             flip_threshold: 0.2,
             optimal_placement: true,
             decimator: Decimator::Qem,
-            partition_min_vertices: 50_000,
+            partition_min_vertices: 32_000,
         }
     }
 }

@@ -486,7 +486,7 @@ fn assert_representatives_nearby(fine: &TriangleSoup, d: &Decimation) {
     assert_eq!(d.report.n_projection_fallbacks, 0);
 }
 
-/// The partitioned first phase forced on (it is off below 50k vertices by default).
+/// The partitioned first phase forced on (it is off below 32k vertices by default).
 fn partitioned(n: usize) -> DecimateConfig {
     let mut c = vertices(n);
     c.partition_min_vertices = 0;
@@ -526,9 +526,12 @@ fn partitioned_phase_keeps_topology_boundary_and_components() {
 
 #[test]
 fn partitioned_phase_matches_the_single_queue_in_quality() {
+    // 40,962 vertices: above the default threshold, so the single queue is asked for.
     let fine = generators::icosphere(6);
     let mesh = mesh_of(&fine);
-    let single = decimate(&mesh, &fine.positions, &vertices(1000)).unwrap();
+    let mut single_queue = vertices(1000);
+    single_queue.partition_min_vertices = usize::MAX;
+    let single = decimate(&mesh, &fine.positions, &single_queue).unwrap();
     let parts = decimate(&mesh, &fine.positions, &partitioned(1000)).unwrap();
     assert_ne!(single.positions, parts.positions, "the phase ran");
     let (s, p) = (&single.report, &parts.report);
