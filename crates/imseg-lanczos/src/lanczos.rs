@@ -32,6 +32,7 @@ use faer::{Mat, MatRef};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sprs::CsMatView;
+use std::time::Instant;
 
 /// How the shift σ of `A = L − σM` is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -278,7 +279,9 @@ fn run(
         last_eig = None;
         v.as_mut().subcols_mut(nb, w).copy_from(p.as_ref());
         let mut wblk = mass_mul(m, p.as_ref());
+        let t = Instant::now();
         fact.solve_mat_in_place(wblk.as_mut());
+        stats.solve_seconds += t.elapsed().as_secs_f64();
         stats.operator_applications += w;
         stats.block_solves += 1;
         stats.iterations += 1;

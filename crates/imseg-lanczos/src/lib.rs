@@ -73,6 +73,10 @@ pub struct SolveStats {
     pub operator_applications: usize,
     /// Number of multi-column solves with the factorization.
     pub block_solves: usize,
+    /// Wall time spent in those solves (the factorization's triangular sweeps), seconds: with
+    /// the iteration count, how a solve's time splits between the factor and the dense block
+    /// work around it. A measurement, so it differs from run to run.
+    pub solve_seconds: f64,
     /// Thick restarts (Lanczos only).
     pub restarts: usize,
     /// Rounds of the multiplicity (deflation) check with fresh random blocks (Lanczos only).

@@ -39,6 +39,7 @@ use faer::{Mat, MatMut, MatRef};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sprs::CsMatView;
+use std::time::Instant;
 
 /// Options of [`subspace_iteration`].
 #[derive(Clone, Debug, PartialEq)]
@@ -193,7 +194,9 @@ pub fn subspace_iteration(
             let (xs, mut rest) = s.mat_mut().split_at_col_mut(y0);
             let mut y = rest.rb_mut().subcols_mut(0, active);
             apply_m(&m, xs.rb().subcols(locked, active), y.rb_mut());
+            let t = Instant::now();
             factorization.solve_mat_in_place(y);
+            stats.solve_seconds += t.elapsed().as_secs_f64();
         }
         stats.iterations += 1;
         stats.block_solves += 1;

@@ -66,6 +66,12 @@ fn perturbed_exact_eigenvectors_converge_in_few_iterations() {
         r.stats.iterations
     );
     assert_eq!(r.stats.residual_history.len(), r.stats.iterations + 1);
+    assert_eq!(r.stats.block_solves, r.stats.iterations);
+    assert!(
+        r.stats.solve_seconds > 0.0,
+        "{} solves were timed",
+        r.stats.block_solves
+    );
     assert!(
         r.stats.residual_history[0] > 1e-6,
         "the start really is perturbed"
@@ -101,6 +107,7 @@ fn exact_start_needs_no_solve() {
     )
     .unwrap();
     assert_eq!(r.stats.iterations, 0);
+    assert_eq!(r.stats.solve_seconds, 0.0);
     assert_eq!(r.eigenvalues.len(), 4);
 }
 

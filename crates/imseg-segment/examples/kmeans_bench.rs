@@ -1,8 +1,8 @@
 //! Times k-means on a mesh's spectral embedding: `segment` once with a fixed k (for the
 //! full-resolution eigenvectors), then REPS runs of [`kmeans`] on the paper's embedding with and
-//! without Hamerly pruning; prints medians, passes and whether both gave the same labels. The
-//! embedding's rows are in the input vertex order here (the pipeline clusters in its Morton
-//! order, so its pass count can differ by a few).
+//! without Hamerly pruning; prints medians, passes, distances (in all and every tenth pass) and
+//! whether both gave the same labels. The embedding's rows are in the input vertex order here
+//! (the pipeline clusters in its Morton order, so its pass count can differ by a few).
 //! Run: `REPS=7 cargo run --release -p imseg-segment --example kmeans_bench -- MESH [K]`
 #![allow(clippy::print_stdout)]
 
@@ -62,6 +62,15 @@ fn main() {
             c.converged,
             c.distance_evaluations
         );
+        // Every tenth pass (and the second, the first that can prune).
+        let per_pass: Vec<String> = c
+            .pass_evaluations
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i == 1 || (i + 1) % 10 == 0)
+            .map(|(i, e)| format!("{}: {e}", i + 1))
+            .collect();
+        println!("  distances per pass: {}", per_pass.join(", "));
         labels.push(c.labels);
     }
     println!("same labels: {}", labels[0] == labels[1]);

@@ -69,6 +69,10 @@ pub struct Clustering {
     /// Point-to-centroid distances computed by the assignment passes: `n·k` per pass without
     /// pruning; with it, the work the bounds did not save.
     pub distance_evaluations: usize,
+    /// The same count pass by pass, summing to `distance_evaluations`: one entry per
+    /// assignment pass (`iterations` of them; with `max_iter = 0` the one assignment to the
+    /// seeds), showing where pruning saves and how long the tail of passes that move few points is.
+    pub pass_evaluations: Vec<usize>,
 }
 
 /// k-means of `n` points in `d` dimensions with unit weights; see [`kmeans_weighted`].
@@ -146,7 +150,7 @@ fn run(
     let mut iterations = 0;
     let mut converged = false;
     let mut reseeded = 0;
-    let mut evaluations = 0;
+    let mut pass_evaluations = Vec::new();
 
     while iterations < config.max_iter {
         let first = iterations == 0;
@@ -161,7 +165,7 @@ fn run(
             first,
             config.prune,
         );
-        evaluations += evals;
+        pass_evaluations.push(evals);
         if !first && changed == 0 {
             converged = true;
             break;
@@ -172,7 +176,7 @@ fn run(
     }
     if iterations == 0 {
         // max_iter == 0: report the seeds and the assignment to them.
-        evaluations += assign(points, d, k, &centroids, weights, &mut state, true, false).1;
+        pass_evaluations.push(assign(points, d, k, &centroids, weights, &mut state, true, false).1);
     }
     let labels = state.labels;
     debug_assert_eq!(labels.len(), n);
@@ -184,7 +188,8 @@ fn run(
         converged,
         inertia,
         reseeded,
-        distance_evaluations: evaluations,
+        distance_evaluations: pass_evaluations.iter().sum(),
+        pass_evaluations,
     })
 }
 

@@ -66,6 +66,9 @@ pub struct RefineReport {
     pub residual_history: Vec<f64>,
     /// Whether refinement failed and the result comes from shift-invert Lanczos on the full mesh.
     pub fell_back_to_lanczos: bool,
+    /// Wall time of the subspace iteration's block solves, seconds (`SolveStats::
+    /// solve_seconds`; the rest of the stage is the dense block work around them).
+    pub solve_seconds: f64,
 }
 
 /// The fine eigenpairs with their report.
@@ -227,6 +230,7 @@ pub fn refine(
                 iterations: pairs.stats.iterations,
                 residual_history: pairs.stats.residual_history.clone(),
                 fell_back_to_lanczos: false,
+                solve_seconds: pairs.stats.solve_seconds,
             };
             Ok(Refined {
                 pairs: truncate(pairs, k),
@@ -247,6 +251,7 @@ pub fn refine(
                 iterations: partial.stats.iterations,
                 residual_history: partial.stats.residual_history.clone(),
                 fell_back_to_lanczos: true,
+                solve_seconds: partial.stats.solve_seconds,
             };
             Ok(Refined {
                 pairs: truncate(pairs, k),

@@ -160,6 +160,18 @@ fn pruning_never_changes_the_result() {
                 slow.distance_evaluations,
                 slow.iterations * k * pts.len() / 3
             );
+            // Pass by pass: n·k each without pruning; with it, the first pass (no bounds yet)
+            // costs n·k and the counts add up to the total.
+            assert_eq!(
+                slow.pass_evaluations,
+                vec![k * pts.len() / 3; slow.iterations]
+            );
+            assert_eq!(fast.pass_evaluations.len(), fast.iterations);
+            assert_eq!(fast.pass_evaluations[0], k * pts.len() / 3);
+            assert_eq!(
+                fast.pass_evaluations.iter().sum::<usize>(),
+                fast.distance_evaluations
+            );
             if k > 1 {
                 assert!(
                     2 * fast.distance_evaluations < slow.distance_evaluations,
