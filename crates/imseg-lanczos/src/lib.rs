@@ -73,9 +73,9 @@ pub struct SolveStats {
     pub operator_applications: usize,
     /// Number of multi-column solves with the factorization.
     pub block_solves: usize,
-    /// Wall time spent in those solves (the factorization's triangular sweeps), seconds: with
-    /// the iteration count, how a solve's time splits between the factor and the dense block
-    /// work around it. A measurement, so it differs from run to run.
+    /// Wall time spent in those solves (the factorization's triangular sweeps), seconds: how
+    /// the eigensolve's time splits between the factor and the dense block work around it. A
+    /// measurement, so it differs from run to run (and between otherwise equal results).
     pub solve_seconds: f64,
     /// Thick restarts (Lanczos only).
     pub restarts: usize,
