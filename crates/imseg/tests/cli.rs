@@ -167,7 +167,11 @@ fn proxy_tol_sets_the_proxy_band_tolerance() {
         json(&out)
     };
     let (strict, loose) = (band("1e-10"), band("1e-7"));
-    let applications = |v: &serde_json::Value| v["solver"]["operator_applications"].as_u64();
+    let applications = |v: &serde_json::Value| {
+        v["solver"]["operator_applications"]
+            .as_u64()
+            .expect("the report counts operator applications")
+    };
     assert!(
         applications(&loose) < applications(&strict),
         "{loose} against {strict}"
@@ -175,6 +179,8 @@ fn proxy_tol_sets_the_proxy_band_tolerance() {
     let values = |v: &serde_json::Value| -> Vec<f64> {
         serde_json::from_value(v["eigenvalues"].clone()).unwrap()
     };
+    assert_eq!(values(&loose).len(), 40, "{loose}");
+    assert_eq!(values(&loose).len(), values(&strict).len());
     for (x, y) in values(&loose).iter().zip(values(&strict)) {
         assert!(
             (x - y).abs() <= 1e-10 * y.abs().max(1e-3),
