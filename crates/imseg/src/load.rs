@@ -1,4 +1,5 @@
-//! Reading, cleaning and building a mesh, with the file named in every error.
+//! Reading and cleaning a mesh, and building its halfedge connectivity where a command needs
+//! it, with the file named in every error.
 
 use std::path::{Path, PathBuf};
 
@@ -7,8 +8,9 @@ use imseg_halfedge::{CleanConfig, CleanReport, HalfedgeMesh, NonManifoldPolicy, 
 use crate::cli::CleanArgs;
 use crate::failure::{Classify, CmdResult, Failure, input};
 
-/// A mesh ready for the pipeline: the clean soup, its halfedge connectivity and what cleaning
-/// did (including the maps back to the file's numbering).
+/// A mesh ready for the pipeline: the clean soup and what cleaning did (including the maps back
+/// to the file's numbering). The halfedge connectivity is [`build`] on demand: the pipeline
+/// builds the structures it needs from the soup, and cleaning guarantees the build succeeds.
 #[derive(Debug)]
 pub struct Loaded {
     /// The file it came from.
@@ -23,8 +25,6 @@ pub struct Loaded {
     pub soup: TriangleSoup,
     /// Repairs and index maps.
     pub report: CleanReport,
-    /// Connectivity of `soup`.
-    pub mesh: HalfedgeMesh,
 }
 
 /// The cleaning configuration the flags ask for.
@@ -39,19 +39,8 @@ pub fn clean_config(args: &CleanArgs) -> CleanConfig {
     config
 }
 
-/// Reads `path`, cleans and builds it. Every failure is an input error naming the file.
+/// Reads and cleans `path`. Every failure is an input error naming the file.
 pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
-    load_and(path, args, |_| Ok(())).map(|(loaded, ())| loaded)
-}
-
-/// [`load`], with `work` run on the clean soup while the halfedge mesh is built on another
-/// core (the build only validates what cleaning guarantees, so the work need not wait for it).
-/// A failed build is reported before anything `work` returns: it is the input's fault.
-pub fn load_and<R: Send>(
-    path: &Path,
-    args: &CleanArgs,
-    work: impl FnOnce(&TriangleSoup) -> CmdResult<R> + Send,
-) -> CmdResult<(Loaded, R)> {
     let shown = path.display();
     // Reader errors already start with the path.
     let soup = imseg_halfedge::io::read_path(path).map_err(|e| Failure::Input(e.into()))?;
@@ -61,23 +50,22 @@ pub fn load_and<R: Send>(
     let (input_vertices, input_faces) = (soup.n_vertices(), soup.n_faces());
     let cleaned = imseg_halfedge::clean(&soup, &clean_config(args))
         .input_err(format!("{shown}: cannot make a valid mesh"))?;
-    let clean_soup = &cleaned.soup;
-    let (mesh, result) = rayon::join(
-        || HalfedgeMesh::from_triangles(clean_soup.n_vertices(), &clean_soup.triangles),
-        || work(clean_soup),
-    );
-    let mesh = mesh.input_err(format!("{shown}: cannot build the halfedge mesh"))?;
-    let result = result?;
-    Ok((
-        Loaded {
-            path: path.to_path_buf(),
-            input_vertices,
-            input_faces,
-            input: soup,
-            soup: cleaned.soup,
-            report: cleaned.report,
-            mesh,
-        },
-        result,
+    Ok(Loaded {
+        path: path.to_path_buf(),
+        input_vertices,
+        input_faces,
+        input: soup,
+        soup: cleaned.soup,
+        report: cleaned.report,
+    })
+}
+
+/// The halfedge connectivity of the clean soup. Cleaning (always with orientation repair here)
+/// promises a soup that builds, so a failure is reported as an input error, not a panic.
+pub fn build(loaded: &Loaded) -> CmdResult<HalfedgeMesh> {
+    let soup = &loaded.soup;
+    HalfedgeMesh::from_triangles(soup.n_vertices(), &soup.triangles).input_err(format!(
+        "{}: cannot build the halfedge mesh",
+        loaded.path.display()
     ))
 }

@@ -8,12 +8,15 @@ use serde_json::json;
 use crate::cli::InfoArgs;
 use crate::commands::{print_json, print_text};
 use crate::failure::CmdResult;
-use crate::load::{Loaded, load};
+use imseg_halfedge::HalfedgeMesh;
+
+use crate::load::{Loaded, build, load};
 
 /// Runs `imseg info`.
 pub fn run(args: &InfoArgs) -> CmdResult {
     let loaded = load(&args.mesh, &args.clean)?;
-    let summary = summarize(&loaded);
+    let mesh = build(&loaded)?;
+    let summary = summarize(&loaded, &mesh);
     if args.json {
         print_json(&summary);
     } else {
@@ -23,8 +26,7 @@ pub fn run(args: &InfoArgs) -> CmdResult {
 }
 
 /// All facts as one JSON object (the human report is rendered from it, so both agree).
-pub fn summarize(l: &Loaded) -> serde_json::Value {
-    let mesh = &l.mesh;
+pub fn summarize(l: &Loaded, mesh: &HalfedgeMesh) -> serde_json::Value {
     let positions = &l.soup.positions;
     let triangles = &l.soup.triangles;
     let comps = mesh.components();

@@ -14,7 +14,7 @@ use crate::commands::options::band_config;
 use crate::commands::render::{check_picture, write_picture};
 use crate::commands::{pipeline_failure, print_json, print_text};
 use crate::failure::{Classify, CmdResult, input};
-use crate::load::{Loaded, load_and};
+use crate::load::{Loaded, load};
 use crate::output::Guard;
 use crate::progress;
 use crate::render::{label_colors, palette};
@@ -43,7 +43,9 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         check_picture(&args.picture)?;
     }
     let config = config(args)?;
-    let (loaded, result) = load_and(&mesh_path, &args.clean, |soup| {
+    let loaded = load(&mesh_path, &args.clean)?;
+    let result = {
+        let soup = &loaded.soup;
         let n = soup.n_vertices();
         let _stage = progress::stage(if config.band.uses_proxy(n) {
             format!(
@@ -54,8 +56,8 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
             format!("segmenting {n} vertices")
         });
         segment(&soup.positions, &soup.triangles, &config)
-            .map_err(|e| pipeline_failure(e, &mesh_path))
-    })?;
+            .map_err(|e| pipeline_failure(e, &mesh_path))?
+    };
     let input_labels: Vec<Vec<u32>> = result
         .levels
         .iter()
