@@ -225,6 +225,36 @@ pub(crate) fn m_norms(m: &MassOp<'_>, x: MatRef<'_, f64>) -> Vec<f64> {
     (0..q).map(|j| tot[(0, j)].max(0.0).sqrt()).collect()
 }
 
+/// Independent partial sums per [`residual_sums`]: one running sum per lane breaks the
+/// dependency chain of the additions (and of the division), so the loop vectorizes; the lanes
+/// are added in a fixed order, so the result does not depend on the machine's threads.
+const LANES: usize = 4;
+
+/// `(Σ r_i²/m_i, Σ m_i x_i²)` with `r_i = l_i − θ m_i x_i`, over equally long slices.
+fn residual_sums(xs: &[f64], ls: &[f64], ms: &[f64], theta: f64) -> (f64, f64) {
+    let (mut num, mut den) = ([0.0f64; LANES], [0.0f64; LANES]);
+    let mut step = |lane: usize, x: f64, l: f64, m: f64| {
+        let r = l - theta * m * x;
+        num[lane] += r * r / m;
+        den[lane] += m * x * x;
+    };
+    let full = xs.len() / LANES * LANES;
+    for ((x4, l4), m4) in xs[..full]
+        .chunks_exact(LANES)
+        .zip(ls[..full].chunks_exact(LANES))
+        .zip(ms[..full].chunks_exact(LANES))
+    {
+        for t in 0..LANES {
+            step(t, x4[t], l4[t], m4[t]);
+        }
+    }
+    for i in full..xs.len() {
+        step(i - full, xs[i], ls[i], ms[i]);
+    }
+    let sum = |a: [f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
+    (sum(num), sum(den))
+}
+
 /// Residuals `‖L x_j − θ_j M x_j‖_{M⁻¹} / ((|θ_j| + 1) ‖x_j‖_M)` from the columns of `x` and of
 /// `lx = L·x` (see [`crate::residuals`]).
 pub(crate) fn residual_norms(
@@ -247,18 +277,17 @@ pub(crate) fn residual_norms(
         MassOp::Identity(_) | MassOp::Diagonal(_) => {
             let d = m.diagonal();
             // Per chunk: Σ r²/m (row 0) and Σ m x² (row 1) for every column.
+            let ones = [1.0; CHUNK];
             let tot = chunk_sum(n, 2, q, |r0, len| {
                 let mut part = Mat::<f64>::zeros(2, q);
+                let ms = d.map_or(&ones[..len], |d| &d[r0..r0 + len]);
                 for j in 0..q {
-                    let xs = &col(x, j)[r0..r0 + len];
-                    let ls = &col(lx, j)[r0..r0 + len];
-                    let (mut num, mut den) = (0.0, 0.0);
-                    for i in 0..len {
-                        let mi = d.map_or(1.0, |d| d[r0 + i]);
-                        let r = ls[i] - theta[j] * mi * xs[i];
-                        num += r * r / mi;
-                        den += mi * xs[i] * xs[i];
-                    }
+                    let (num, den) = residual_sums(
+                        &col(x, j)[r0..r0 + len],
+                        &col(lx, j)[r0..r0 + len],
+                        ms,
+                        theta[j],
+                    );
                     part[(0, j)] = num;
                     part[(1, j)] = den;
                 }
@@ -320,6 +349,36 @@ mod tests {
         for i in 0..5 {
             for j in 0..3 {
                 assert!((gm[(i, j)] - reference[(i, j)]).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn residual_norms_match_the_formula_across_chunks_and_lanes() {
+        // Three chunks and a tail that is not a multiple of the lanes.
+        let n = 3 * CHUNK + 7;
+        let x = test_mat(n, 3, 7);
+        let lx = test_mat(n, 3, 8);
+        let theta = [0.5, -2.0, 30.0];
+        let d: Vec<f64> = (0..n).map(|i| 0.25 + (i % 7) as f64).collect();
+        for (m, w) in [
+            (MassOp::Diagonal(&d), d.clone()),
+            (MassOp::Identity(n), vec![1.0; n]),
+        ] {
+            let got = residual_norms(&m, x.as_ref(), lx.as_ref(), &theta);
+            for (j, &t) in theta.iter().enumerate() {
+                let (mut num, mut den) = (0.0, 0.0);
+                for i in 0..n {
+                    let r = lx[(i, j)] - t * w[i] * x[(i, j)];
+                    num += r * r / w[i];
+                    den += w[i] * x[(i, j)] * x[(i, j)];
+                }
+                let want = num.sqrt() / ((t.abs() + 1.0) * den.sqrt());
+                assert!(
+                    (got[j] - want).abs() <= 1e-12 * want,
+                    "column {j}: {} against {want}",
+                    got[j]
+                );
             }
         }
     }
