@@ -10,9 +10,10 @@
 
 use crate::sparse::{Csr, MassOp};
 use faer::linalg::matmul::matmul;
-use faer::prelude::Reborrow;
+use faer::prelude::{Reborrow, ReborrowMut};
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use rayon::prelude::*;
+use std::cell::RefCell;
 
 /// Rows per chunk: large enough that a chunk's small GEMM runs at full speed, small enough
 /// (4096 × 45 × 8 B ≈ 1.5 MB) that a chunk of a block stays in cache across a kernel.
@@ -56,6 +57,31 @@ fn chunk_sum(
     total
 }
 
+thread_local! {
+    /// Per-thread chunk temporaries of [`m_gram`] (the weighted chunk of `B`) and of
+    /// [`rotate_in_place`] (the chunk's product), kept between calls: a fresh zeroed chunk
+    /// (up to 4096 × 42 values, 1.4 MB) per chunk and call was memset work (1.6 % of the CPU
+    /// samples of `imseg segment` on the 134k-vertex Igea) for values overwritten anyway.
+    static WEIGHTED: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static PRODUCT: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` on the first `len` entries of this thread's `scratch` buffer, grown if needed.
+/// Their values are left over from earlier calls: `f` must overwrite what it reads. Nothing in
+/// `f` may enter rayon (a task stolen meanwhile could ask for the same buffer).
+fn with_scratch<R>(
+    scratch: &'static std::thread::LocalKey<RefCell<Vec<f64>>>,
+    len: usize,
+    f: impl FnOnce(&mut [f64]) -> R,
+) -> R {
+    scratch.with_borrow_mut(|buf| {
+        if buf.len() < len {
+            buf.resize(len, 0.0);
+        }
+        f(&mut buf[..len])
+    })
+}
+
 /// `A[r0..r0+len]ᵀ · B` for a chunk `b` of `len` rows, `p` by `q`.
 fn chunk_gram(a: MatRef<'_, f64>, r0: usize, b: MatRef<'_, f64>) -> Mat<f64> {
     let mut g = Mat::<f64>::zeros(a.ncols(), b.ncols());
@@ -87,14 +113,15 @@ pub(crate) fn m_gram(m: &MassOp<'_>, a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> 
     match m {
         MassOp::Identity(_) => gram(a, b),
         MassOp::Diagonal(d) => chunk_sum(n, a.ncols(), q, |r0, len| {
-            let mut db = Mat::<f64>::zeros(len, q);
-            for j in 0..q {
-                let src = &col(b, j)[r0..r0 + len];
-                for ((o, s), w) in db.col_as_slice_mut(j).iter_mut().zip(src).zip(&d[r0..]) {
-                    *o = s * w;
+            with_scratch(&WEIGHTED, len * q, |buf| {
+                for (j, out) in buf.chunks_exact_mut(len).enumerate() {
+                    let src = &col(b, j)[r0..r0 + len];
+                    for ((o, s), w) in out.iter_mut().zip(src).zip(&d[r0..]) {
+                        *o = s * w;
+                    }
                 }
-            }
-            chunk_gram(a, r0, db.as_ref())
+                chunk_gram(a, r0, MatRef::from_column_major_slice(buf, len, q))
+            })
         }),
         MassOp::Sparse(..) => {
             let mut mb = Mat::<f64>::zeros(n, q);
@@ -173,9 +200,12 @@ pub(crate) fn rotate_in_place(s: MatMut<'_, f64>, w: MatRef<'_, f64>) {
         return;
     }
     s.par_row_chunks_mut(CHUNK).for_each(|sc| {
-        let mut tmp = Mat::<f64>::zeros(sc.nrows(), keep);
-        matmul(tmp.as_mut(), Accum::Replace, sc.rb(), w, 1.0, Par::Seq);
-        sc.subcols_mut(0, keep).copy_from(tmp.as_ref());
+        let len = sc.nrows();
+        with_scratch(&PRODUCT, len * keep, |buf| {
+            let mut tmp = MatMut::from_column_major_slice_mut(buf, len, keep);
+            matmul(tmp.rb_mut(), Accum::Replace, sc.rb(), w, 1.0, Par::Seq);
+            sc.subcols_mut(0, keep).copy_from(tmp.rb());
+        });
     });
 }
 
