@@ -577,10 +577,18 @@ fn assign(
                 let mut delta: Option<Delta> = None;
                 let mut changed = 0;
                 let mut evals = 0;
-                for (j, p) in chunk.chunks_exact(d).enumerate() {
-                    if check && key[j] > clock[lab[j] as usize] {
-                        continue;
-                    }
+                // The points to look at, gathered without branches: which points a pass
+                // skips is data-dependent, so a skip test per point mispredicts often (it was
+                // the hottest line of the stage on Igea).
+                let mut look = [0u16; CHUNK_POINTS];
+                let mut n_look = 0;
+                for j in 0..lab.len() {
+                    look[n_look] = j as u16;
+                    n_look += usize::from(!(check && key[j] > clock[lab[j] as usize]));
+                }
+                for &j in &look[..n_look] {
+                    let j = usize::from(j);
+                    let p = &chunk[j * d..(j + 1) * d];
                     let old = lab[j] as usize;
                     let mut decided = None;
                     if check {
