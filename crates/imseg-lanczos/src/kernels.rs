@@ -62,6 +62,7 @@ thread_local! {
     /// [`rotate_in_place`] (the chunk's product), kept between calls: a fresh zeroed chunk
     /// (up to 4096 × 42 values, 1.4 MB) per chunk and call was memset work (1.6 % of the CPU
     /// samples of `imseg segment` on the 134k-vertex Igea) for values overwritten anyway.
+    /// Each stays allocated for its thread's life, at most [`CHUNK`] rows by the widest block.
     static WEIGHTED: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
     static PRODUCT: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
