@@ -256,9 +256,9 @@ pub(crate) fn m_norms(m: &MassOp<'_>, x: MatRef<'_, f64>) -> Vec<f64> {
     (0..q).map(|j| tot[(0, j)].max(0.0).sqrt()).collect()
 }
 
-/// Independent partial sums per [`residual_sums`]: one running sum per lane breaks the
-/// dependency chain of the additions (and of the division), so the loop vectorizes; the lanes
-/// are added in a fixed order, so the result does not depend on the machine's threads.
+/// Partial sums per column in [`residual_sums`]: one running sum per lane breaks the
+/// dependency chain of the additions (and of the divisions), so the loop vectorizes; the lanes
+/// are added in a fixed order, so the result does not depend on the thread count.
 const LANES: usize = 4;
 
 /// `(Σ r_i²/m_i, Σ m_i x_i²)` with `r_i = l_i − θ m_i x_i`, over equally long slices.

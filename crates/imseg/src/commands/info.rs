@@ -2,14 +2,12 @@
 
 use std::fmt::Write;
 
-use imseg_halfedge::geometry;
+use imseg_halfedge::{HalfedgeMesh, geometry};
 use serde_json::json;
 
 use crate::cli::InfoArgs;
 use crate::commands::{print_json, print_text};
 use crate::failure::CmdResult;
-use imseg_halfedge::HalfedgeMesh;
-
 use crate::load::{Loaded, build, load};
 
 /// Runs `imseg info`.
