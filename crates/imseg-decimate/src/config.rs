@@ -62,9 +62,9 @@ pub struct DecimateConfig {
     /// eighth of the mesh is at least twice the target (the largest target, for levels). The
     /// result is a valid decimation with the same guarantees, deterministic on any thread
     /// count, but not collapse-for-collapse the single queue's. Default `32_000`: sixteen
-    /// times the default target, the smallest mesh whose eighth is twice it (on one core the
-    /// phase was as fast or faster than the single queue from 35k to 50k vertices, see the
-    /// crate README); `usize::MAX` disables it.
+    /// times the default target, the smallest mesh whose eighth is twice it (on two cores the
+    /// phase was 1.4–1.6× faster than the single queue from 35k to 50k vertices, on one core as
+    /// fast within the spread, see the crate README); `usize::MAX` disables it.
     pub partition_min_vertices: usize,
 }
 
