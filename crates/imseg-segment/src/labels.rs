@@ -120,17 +120,17 @@ pub fn face_labels(
 
 /// Union-find with path halving; unions attach the larger root index under the smaller, so
 /// roots (and everything derived from them) are deterministic.
-struct UnionFind {
+pub(crate) struct UnionFind {
     parent: Vec<u32>,
 }
 
 impl UnionFind {
-    fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         Self {
             parent: (0..n as u32).collect(),
         }
     }
-    fn find(&mut self, mut x: u32) -> u32 {
+    pub(crate) fn find(&mut self, mut x: u32) -> u32 {
         while self.parent[x as usize] != x {
             let gp = self.parent[self.parent[x as usize] as usize];
             self.parent[x as usize] = gp;
@@ -138,7 +138,7 @@ impl UnionFind {
         }
         x
     }
-    fn union(&mut self, a: u32, b: u32) {
+    pub(crate) fn union(&mut self, a: u32, b: u32) {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra != rb {
             let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
@@ -146,7 +146,7 @@ impl UnionFind {
         }
     }
     /// Compact set ids 0..n_sets in order of the first element of each set.
-    fn compact(&mut self) -> (Vec<u32>, usize) {
+    pub(crate) fn compact(&mut self) -> (Vec<u32>, usize) {
         let n = self.parent.len();
         let mut id = vec![u32::MAX; n];
         let mut out = vec![0u32; n];
@@ -412,6 +412,29 @@ pub(crate) fn split_by_components(
         n_components,
         labels_split,
     }
+}
+
+/// Splits every label into its edge-connected pieces (faces sharing an edge), as the
+/// Princeton benchmark does to a prediction before scoring it. Returns labels numbered
+/// `0..n` in order of first face, and n.
+///
+/// # Errors
+/// [`SegmentError::LengthMismatch`] when `labels.len() != triangles.len()`.
+pub fn split_edge_connected(
+    triangles: &[[u32; 3]],
+    labels: &[u32],
+) -> Result<(Vec<u32>, usize), SegmentError> {
+    check_len("face labels", triangles.len(), labels.len())?;
+    let adjacency = face_adjacency(triangles);
+    let mut uf = UnionFind::new(labels.len());
+    for f in 0..labels.len() {
+        for &g in &adjacency.nbr[adjacency.start[f]..adjacency.start[f + 1]] {
+            if labels[f] == labels[g as usize] {
+                uf.union(f as u32, g);
+            }
+        }
+    }
+    Ok(uf.compact())
 }
 
 /// Options for [`merge_islands`].

@@ -24,7 +24,11 @@ pub mod matching;
 pub mod metrics;
 
 pub mod band;
+pub mod dual;
 pub mod embedding;
+pub mod expansion;
+pub mod maxflow;
+pub mod parts;
 pub mod pipeline;
 mod pipeline_error;
 pub mod refine;

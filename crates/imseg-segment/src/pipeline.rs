@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::band::{Band, BandConfig, Operator, compute_band};
+use crate::dual::dual_graph;
 use crate::embedding::{EmbeddingKind, embed};
 use crate::gaps::{Candidate, GapRule, count_zero_eigenvalues, rank_gaps};
 use crate::kmeans::{KMeansConfig, kmeans};
@@ -16,6 +17,7 @@ use crate::labels::{
     FaceTopology, IslandConfig, IslandReport, face_labels, merge_islands_on, relabel_compact,
     split_by_components,
 };
+use crate::parts::{Parts, PartsConfig, PartsReport, parts};
 use crate::pipeline_error::PipelineError;
 use crate::refine::{FineSystem, RefineConfig, RefineReport, prepare_fine, refine};
 use crate::reorder::{Reordering, morton_order};
@@ -31,11 +33,26 @@ pub enum KChoice {
     Fixed(usize),
 }
 
+/// How the eigenvectors become segments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// [`crate::parts`]: over-segmentation of the whole band's embedding, graph-cut snapping
+    /// to creases, connected split and merging by crease cost; `-k auto` reads k off the
+    /// merges.
+    #[default]
+    Parts,
+    /// The paper's step: k-means on the first k eigenvectors (with island merging unless
+    /// [`SegmentConfig::merge_islands`] is off); `-k auto` takes the best spectral gap.
+    KMeans,
+}
+
 /// Options of [`segment`].
 ///
 /// `Default`: the paper's band settings (40 eigenvalues on a 2000-vertex proxy above 3000
-/// vertices), `k` automatic in [2, 20] by the [`GapRule`] default, the paper's embedding,
-/// refinement to residual 1e-6, island merging on, vertex reordering on, no hierarchy.
+/// vertices), the [`Method::Parts`] stages, `k` automatic (read off the merges; the
+/// refinement uses the best gap candidate in [2, 20] by the [`GapRule`] default), refinement
+/// to residual 1e-6, island merging on for [`Method::KMeans`], vertex reordering on, no
+/// hierarchy.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct SegmentConfig {
@@ -64,6 +81,14 @@ pub struct SegmentConfig {
     /// Sort vertices along a Morton curve before assembling the operators (results are mapped
     /// back to the input order).
     pub reorder: bool,
+    /// How the eigenvectors become segments.
+    pub method: Method,
+    /// Options of [`Method::Parts`].
+    pub parts: PartsConfig,
+    /// [`Method::Parts`] only: embed with the prolongated proxy band alone, without refining
+    /// the first k eigenvectors at full resolution (no fine factorization: faster, and on the
+    /// PSB dev models within the noise of the refined embedding; see BENCHMARKS.md).
+    pub prolongated_band: bool,
 }
 
 impl Default for SegmentConfig {
@@ -80,6 +105,9 @@ impl Default for SegmentConfig {
             kmeans: KMeansConfig::default(),
             merge_islands: true,
             reorder: true,
+            method: Method::default(),
+            parts: PartsConfig::default(),
+            prolongated_band: false,
         }
     }
 }
@@ -132,6 +160,8 @@ pub struct Segmentation {
     pub eigenvectors: Block,
     /// One level, or one per hierarchy candidate (increasing k).
     pub levels: Vec<Level>,
+    /// What the [`Method::Parts`] stages did (None for [`Method::KMeans`]).
+    pub parts: Option<PartsReport>,
     /// Wall time per stage, seconds. With a proxy, `laplacian_full` and `factorize` run on a
     /// second core at the same time as `decimate`, `laplacian` and `band`, and `face_topology`
     /// (the face adjacency and components the labelling needs) on whichever finishes first, so
@@ -171,17 +201,28 @@ pub fn segment(
     // The face topology of the labelling stages depends on the triangles alone: whichever
     // branch finishes first builds it (the other waits for it, as it would for the join).
     // Which one that is depends on the mesh and the machine, but the result does not.
+    let uses_parts = config.method == Method::Parts;
+    // The prolongated band alone needs no fine pencil.
+    let needs_fine = !(uses_parts && config.prolongated_band);
     let topology_cell = std::sync::OnceLock::new();
     let topology_time = std::sync::OnceLock::new();
     let face_topology = || {
         topology_cell.get_or_init(|| {
             let t = Instant::now();
-            let topology = FaceTopology::new(&work_triangles);
+            let topology = if uses_parts {
+                let (topology, dual) = rayon::join(
+                    || FaceTopology::new(&work_triangles),
+                    || dual_graph(&work_positions, &work_triangles),
+                );
+                (topology, Some(dual))
+            } else {
+                (FaceTopology::new(&work_triangles), None)
+            };
             let _ = topology_time.set(t.elapsed().as_secs_f64());
             topology
         });
     };
-    let (band, fine_system) = if band_config.uses_proxy(work_positions.len()) {
+    let (band, fine_system) = if band_config.uses_proxy(work_positions.len()) && needs_fine {
         let mut fine_timings = Timings::default();
         let (band, fine) = rayon::join(
             || {
@@ -210,16 +251,19 @@ pub fn segment(
         timings.extend(&fine_timings);
         (band, Some(fine))
     } else {
-        let band = compute_band(&work_positions, &work_triangles, &band_config)?;
+        let (band, ()) = rayon::join(
+            || compute_band(&work_positions, &work_triangles, &band_config),
+            face_topology,
+        );
+        let band = band?;
         timings.extend(&band.timings);
-        face_topology();
         (band, None)
     };
     timings.record("face_topology", topology_time.get().copied().unwrap_or(0.0));
     // Both branches succeeded, so one of them built it; the fallback is never taken.
-    let topology = topology_cell
+    let (topology, dual) = topology_cell
         .into_inner()
-        .unwrap_or_else(|| FaceTopology::new(&work_triangles));
+        .unwrap_or_else(|| (FaceTopology::new(&work_triangles), None));
 
     let n_zero = count_zero_eigenvalues(band.eigenvalues());
     let candidates = rank_gaps(band.eigenvalues(), config.gap_rule, config.k_range)?;
@@ -231,38 +275,191 @@ pub fn segment(
     )?;
     let k_max = ks.iter().copied().max().unwrap_or(1);
 
-    let (fine, refinement) =
-        full_resolution_pairs(fine_system.as_ref(), &band, k_max, config, &mut timings)?;
+    let (fine, refinement) = if needs_fine {
+        full_resolution_pairs(fine_system.as_ref(), &band, k_max, config, &mut timings)?
+    } else {
+        (prolongated_pairs(&band, k_max), None)
+    };
     // The factorization is the largest allocation of the run; clustering does not need it.
     drop(fine_system);
-    drop(work_positions);
 
     let mut levels = Vec::with_capacity(ks.len());
-    for &k in &ks {
-        levels.push(cluster_level(
-            &fine,
-            k,
-            n_zero,
-            &work_triangles,
-            &topology,
-            &order,
-            config,
-            &mut timings,
-        )?);
+    let mut parts_report = None;
+    let mut chosen_k = ks[0];
+    if let (true, Some(dual)) = (uses_parts, dual.as_ref()) {
+        let t = Instant::now();
+        let refined = refinement.is_some().then_some(&fine);
+        let (points, d) = band_embedding(&band, refined, n_zero, work_positions.len());
+        timings.push("embedding", t);
+        drop(work_positions);
+        let t = Instant::now();
+        let wanted = match config.k {
+            KChoice::Auto => None,
+            KChoice::Fixed(_) => Some(k_max),
+        };
+        let found = parts(dual, &points, d, &work_triangles, wanted, &config.parts)?;
+        timings.push("parts", t);
+        chosen_k = found.report.k;
+        let level_ks = if config.hierarchy {
+            let mut all = ks.clone();
+            all.push(chosen_k);
+            all.sort_unstable();
+            all.dedup();
+            all
+        } else {
+            vec![chosen_k]
+        };
+        for k in level_ks {
+            levels.push(parts_level(&found, k, &work_triangles, &order));
+        }
+        parts_report = Some(found.report);
+    } else {
+        drop(work_positions);
+        for &k in &ks {
+            levels.push(cluster_level(
+                &fine,
+                k,
+                n_zero,
+                &work_triangles,
+                &topology,
+                &order,
+                config,
+                &mut timings,
+            )?);
+        }
     }
     Ok(Segmentation {
         n_zero_eigenvalues: n_zero,
         candidates,
-        chosen_k: ks[0],
+        chosen_k,
         refinement,
         eigenvalues: fine.eigenvalues.clone(),
         residuals: fine.residuals.clone(),
         eigenvectors: restore_rows(&fine.eigenvectors, &order),
         band,
         levels,
+        parts: parts_report,
         timings,
         wall_seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The first `k` band vectors carried to the fine mesh by the prolongation, with the proxy's
+/// eigenvalues (residuals unknown: NaN). Without a proxy, the band itself.
+fn prolongated_pairs(band: &Band, k: usize) -> Eigenpairs {
+    let mut pairs = band.pairs.clone();
+    pairs.eigenvalues.truncate(k);
+    pairs.residuals.truncate(k);
+    pairs.eigenvectors = pairs.eigenvectors.columns(0, k);
+    let Some(proxy) = &band.proxy else {
+        return pairs;
+    };
+    let p = &proxy.prolongation;
+    let n = p.rows();
+    let mut out = Block::zeros(n, k);
+    out.as_mut_slice()
+        .par_chunks_mut(n.max(1))
+        .enumerate()
+        .for_each(|(j, col)| {
+            let coarse = band.pairs.eigenvectors.col(j);
+            for (i, row) in p.outer_iterator().enumerate() {
+                col[i] = row.iter().map(|(c, &w)| w * coarse[c]).sum();
+            }
+        });
+    pairs.eigenvectors = out;
+    pairs.residuals = vec![f64::NAN; pairs.residuals.len()];
+    pairs
+}
+
+/// The embedding of [`Method::Parts`]: every vertex by `φ_j / √λ_j` over the whole band, the
+/// `n_zero` constant modes dropped (at least one column kept). With a proxy the band's vectors
+/// are prolongated (`P Φ`, the proxy's λ) and the first columns replaced by the `refined`
+/// full-resolution pairs where given. Row-major `n × d`; returns the points and d.
+fn band_embedding(
+    band: &Band,
+    refined: Option<&Eigenpairs>,
+    n_zero: usize,
+    n: usize,
+) -> (Vec<f64>, usize) {
+    let values = band.eigenvalues();
+    let p_total = values.len();
+    let Some(proxy) = &band.proxy else {
+        return embed(
+            band.pairs.eigenvectors.as_slice(),
+            n,
+            values,
+            p_total,
+            n_zero,
+            EmbeddingKind::Scaled,
+        );
+    };
+    let first = n_zero.min(p_total.saturating_sub(1));
+    let d = p_total - first;
+    let k_ref = refined.map_or(0, |r| r.eigenvalues.len());
+    let lambda = |j: usize| match refined {
+        Some(r) if j < k_ref => r.eigenvalues[j],
+        _ => values[j],
+    };
+    let scale: Vec<f64> = (first..p_total)
+        .map(|j| 1.0 / lambda(j).max(f64::MIN_POSITIVE).sqrt())
+        .collect();
+    let coarse = &band.pairs.eigenvectors;
+    let p = &proxy.prolongation;
+    let mut points = vec![0.0; n * d];
+    if d == 0 {
+        return (points, d);
+    }
+    points.par_chunks_mut(d).enumerate().for_each(|(i, row)| {
+        let prow = p.outer_view(i);
+        for (slot, (j, s)) in row.iter_mut().zip((first..p_total).zip(&scale)) {
+            let v = match refined {
+                Some(r) if j < k_ref => r.eigenvectors.col(j)[i],
+                _ => prow
+                    .as_ref()
+                    .map_or(0.0, |r| r.iter().map(|(c, &w)| w * coarse.col(j)[c]).sum()),
+            };
+            *slot = v * s;
+        }
+    });
+    (points, d)
+}
+
+/// One level of [`Method::Parts`]: the merge hierarchy cut at `k`.
+fn parts_level(found: &Parts, k: usize, triangles: &[[u32; 3]], order: &Reordering) -> Level {
+    let (faces, n_segments) = found.at(k);
+    let mut segment_sizes = vec![0usize; n_segments];
+    for &l in &faces {
+        segment_sizes[l as usize] += 1;
+    }
+    // A vertex takes the label of its first face (the input-face mapping needs vertex labels
+    // only for faces cleaning dropped).
+    let n_v = order.rank.len();
+    let mut vertex = vec![u32::MAX; n_v];
+    for (t, &l) in triangles.iter().zip(&faces) {
+        for &v in t {
+            if vertex[v as usize] == u32::MAX {
+                vertex[v as usize] = l;
+            }
+        }
+    }
+    for l in &mut vertex {
+        if *l == u32::MAX {
+            *l = 0;
+        }
+    }
+    let r = &found.report;
+    Level {
+        k,
+        vertex_labels: order.restore(&vertex),
+        face_labels: faces,
+        n_segments,
+        segment_sizes,
+        kmeans_iterations: r.over_segmentation.kmeans_iterations,
+        kmeans_converged: r.over_segmentation.kmeans_converged,
+        faces_moved: r.snap.expansion.faces_moved,
+        islands_merged: 0,
+        labels_split_by_component: 0,
+    }
 }
 
 /// The rows of `x` taken back to the input vertex order.

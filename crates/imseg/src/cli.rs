@@ -62,6 +62,10 @@ pub struct EvalArgs {
     /// Print one JSON object on stdout instead of the human report.
     #[arg(long)]
     pub json: bool,
+    /// Score the prediction as it is, without first splitting every segment into its
+    /// face-connected pieces (the benchmark's preprocessing, on by default).
+    #[arg(long)]
+    pub no_component_split: bool,
 }
 
 /// `imseg batch`.
@@ -85,9 +89,12 @@ pub struct BatchArgs {
     pub jobs: usize,
     #[command(flatten)]
     pub band: BandOptions,
-    /// Reproduce the paper exactly: no island merging.
+    #[command(flatten)]
+    pub method: MethodArgs,
+    /// Score the labels as they are, without first splitting every predicted segment into
+    /// its face-connected pieces (the benchmark's preprocessing, on by default).
     #[arg(long)]
-    pub paper: bool,
+    pub no_component_split: bool,
 }
 
 /// `imseg batch-report`.
@@ -99,6 +106,34 @@ pub struct BatchReportArgs {
     /// Print one JSON object on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// How the eigenvectors become segments.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Over-segment the whole band's embedding, snap the boundaries to creases with a graph
+    /// cut, split into connected pieces and merge by crease cost; `-k auto` reads k off the
+    /// merges.
+    Parts,
+    /// k-means on the first k eigenvectors, then island merging; `-k auto` takes the best
+    /// spectral gap.
+    Kmeans,
+}
+
+/// The segmentation method, shared by `segment` and `batch`.
+#[derive(Debug, Args, Clone)]
+pub struct MethodArgs {
+    /// How the eigenvectors become segments.
+    #[arg(long, value_enum, default_value_t = MethodArg::Parts)]
+    pub method: MethodArg,
+    /// Reproduce the paper exactly: k-means on the first k eigenvectors, no snapping, no
+    /// merging, no island merging (implies --method kmeans).
+    #[arg(long)]
+    pub paper: bool,
+    /// With --method parts: embed with the prolongated proxy band alone, without refining
+    /// the first k eigenvectors at full resolution (no fine factorization; faster).
+    #[arg(long)]
+    pub prolongated_band: bool,
 }
 
 /// The axis drawn upwards in pictures.
@@ -329,9 +364,8 @@ pub struct SegmentArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Reproduce the paper exactly: no island merging of the face labels.
-    #[arg(long)]
-    pub paper: bool,
+    #[command(flatten)]
+    pub method: MethodArgs,
     #[command(flatten)]
     pub band: BandOptions,
     /// Gap ranking rule for -k auto and --hierarchy.

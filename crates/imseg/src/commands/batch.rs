@@ -44,6 +44,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use imseg_halfedge::io::{Format, write_seg};
+use imseg_segment::labels::split_edge_connected;
 use imseg_segment::metrics::{Metrics, evaluate, evaluate_many};
 use imseg_segment::{KChoice, SegmentConfig, Segmentation, input_face_labels, segment};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -316,6 +317,8 @@ struct Context {
     out: PathBuf,
     k: KRule,
     config: SegmentConfig,
+    /// Split predicted segments into face-connected pieces before scoring.
+    component_split: bool,
     /// The options that decide the results (`-k`, `--paper`, the band flags), stored in every
     /// `.json` so that resuming never mixes results of different settings.
     settings: String,
@@ -334,11 +337,24 @@ fn message(f: &Failure) -> String {
     }
 }
 
-/// The median segment count of the truths (the lower middle for an even count).
-fn median_segments(truths: &[Vec<u32>]) -> usize {
+/// The benchmark's ByModel count: the most common segment count of the truths, ties broken
+/// toward the median (the lower middle for an even count), then toward the smaller count.
+fn model_segments(truths: &[Vec<u32>]) -> usize {
     let mut counts: Vec<usize> = truths.iter().map(|t| count_segments(t)).collect();
     counts.sort_unstable();
-    counts[(counts.len() - 1) / 2]
+    let median = counts[(counts.len() - 1) / 2];
+    let mut best = (0usize, usize::MAX, 0usize); // (frequency, distance to the median, count)
+    let mut i = 0;
+    while i < counts.len() {
+        let j = counts[i..].iter().take_while(|&&c| c == counts[i]).count();
+        let c = counts[i];
+        let key = (j, c.abs_diff(median));
+        if key.0 > best.0 || (key.0 == best.0 && key.1 < best.1) {
+            best = (key.0, key.1, c);
+        }
+        i += j;
+    }
+    best.2
 }
 
 /// Reads a model's ground truths, checking one label per face of the file.
@@ -374,7 +390,7 @@ fn segment_model(
                     Path::new("seg").join(&model.name).display()
                 )));
             }
-            KChoice::Fixed(median_segments(&truths))
+            KChoice::Fixed(model_segments(&truths))
         }
     };
     let result = segment(&loaded.soup.positions, &loaded.soup.triangles, &config)
@@ -390,6 +406,19 @@ fn segment_model(
     line.k = Some(level.k);
     line.segments = Some(level.n_segments);
     let (positions, triangles) = (&loaded.input.positions, &loaded.input.triangles);
+    // The benchmark scores every face-connected piece of a predicted segment as its own.
+    let scored = if ctx.component_split {
+        split_edge_connected(triangles, &labels)
+            .map_err(|e| {
+                Failure::Runtime(
+                    anyhow::Error::new(e)
+                        .context(format!("{}: cannot evaluate", model.path.display())),
+                )
+            })?
+            .0
+    } else {
+        labels.clone()
+    };
     let eval_failure = |e| {
         Failure::Runtime(
             anyhow::Error::new(e).context(format!("{}: cannot evaluate", model.path.display())),
@@ -397,13 +426,13 @@ fn segment_model(
     };
     let per_truth: Vec<Metrics> = truths
         .iter()
-        .map(|t| evaluate(positions, triangles, &labels, t))
+        .map(|t| evaluate(positions, triangles, &scored, t))
         .collect::<Result<_, _>>()
         .map_err(eval_failure)?;
     line.metrics = if truths.is_empty() {
         None
     } else {
-        Some(evaluate_many(positions, triangles, &labels, &truths).map_err(eval_failure)?)
+        Some(evaluate_many(positions, triangles, &scored, &truths).map_err(eval_failure)?)
     };
     let report = model_report(model, ctx, &loaded, &result, &truths, &per_truth, line);
     Ok((labels, report))
@@ -634,14 +663,15 @@ pub fn run(args: &BatchArgs) -> CmdResult {
         .input_err(format!("cannot create folder {}", args.out.display()))?;
     let mut config = SegmentConfig::default();
     config.band = band_config(&args.band)?;
-    config.merge_islands = !args.paper;
+    crate::commands::options::apply_method(&args.method, &mut config)?;
     let b = &args.band;
     let ctx = Context {
         out: args.out.clone(),
         k,
         config,
+        component_split: !args.no_component_split,
         settings: format!(
-            "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}",
+            "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}{}",
             k.name(),
             b.band,
             b.mass,
@@ -649,7 +679,12 @@ pub fn run(args: &BatchArgs) -> CmdResult {
             b.proxy_threshold,
             if b.full { " --full" } else { "" },
             b.decimator,
-            if args.paper { " --paper" } else { "" }
+            crate::commands::options::method_flags(&args.method),
+            if args.no_component_split {
+                " --no-component-split"
+            } else {
+                ""
+            }
         ),
     };
     let summary_path = args.out.join(SUMMARY);
@@ -990,11 +1025,17 @@ mod tests {
     }
 
     #[test]
-    fn median_takes_the_lower_middle() {
+    fn from_gt_takes_the_most_common_count_then_the_median() {
         let t = |k: u32| (0..k).collect::<Vec<u32>>();
-        assert_eq!(median_segments(&[t(3)]), 3);
-        assert_eq!(median_segments(&[t(5), t(2), t(9)]), 5);
-        assert_eq!(median_segments(&[t(6), t(4), t(8), t(2)]), 4);
+        assert_eq!(model_segments(&[t(3)]), 3);
+        // No count repeats: every count ties, the median wins.
+        assert_eq!(model_segments(&[t(5), t(2), t(9)]), 5);
+        assert_eq!(model_segments(&[t(6), t(4), t(8), t(2)]), 4);
+        // The most common count wins over the median.
+        assert_eq!(model_segments(&[t(2), t(2), t(5), t(7), t(9)]), 2);
+        // Two modes: the one nearer the median (5) wins; equally near, the smaller.
+        assert_eq!(model_segments(&[t(2), t(2), t(6), t(6), t(5)]), 6);
+        assert_eq!(model_segments(&[t(4), t(4), t(6), t(6), t(5)]), 4);
     }
 
     #[test]

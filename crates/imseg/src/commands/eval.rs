@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use imseg_halfedge::TriangleSoup;
+use imseg_segment::labels::split_edge_connected;
 use imseg_segment::metrics::{Metrics, evaluate, evaluate_many};
 use serde_json::json;
 
@@ -22,7 +23,12 @@ use crate::failure::{Classify, CmdResult, input};
 pub fn run(args: &EvalArgs) -> CmdResult {
     let mesh = imseg_halfedge::io::read_path(&args.mesh)
         .input_err(format!("cannot read {}", args.mesh.display()))?;
-    let pred = read_labels(&args.pred, &args.mesh, &mesh)?;
+    let mut pred = read_labels(&args.pred, &args.mesh, &mesh)?;
+    if !args.no_component_split {
+        pred = split_edge_connected(&mesh.triangles, &pred)
+            .input_err(format!("{}: cannot evaluate", args.mesh.display()))?
+            .0;
+    }
     let truths: Vec<Vec<u32>> = args
         .truths
         .iter()
@@ -52,6 +58,7 @@ pub fn run(args: &EvalArgs) -> CmdResult {
             "faces": mesh.n_faces(),
             "pred": args.pred.display().to_string(),
             "pred_segments": count_segments(&pred),
+            "component_split": !args.no_component_split,
             "truths": rows.iter().map(|r| {
                 let mut v = metrics_json(&r.metrics);
                 v["file"] = json!(r.path.display().to_string());

@@ -2,10 +2,11 @@
 
 use imseg_decimate::Decimator;
 use imseg_laplacian::MassKind;
-use imseg_segment::BandConfig;
 use imseg_segment::band::Operator;
+use imseg_segment::pipeline::Method;
+use imseg_segment::{BandConfig, SegmentConfig};
 
-use crate::cli::{BandOptions, DecimatorArg, MassArg, OperatorArg};
+use crate::cli::{BandOptions, DecimatorArg, MassArg, MethodArg, MethodArgs, OperatorArg};
 use crate::failure::{CmdResult, input};
 
 /// The mass kind a flag names.
@@ -85,4 +86,34 @@ mod tests {
         let config = band_config(&parsed.band).expect("the defaults are valid");
         assert_eq!(config, BandConfig::default());
     }
+}
+
+/// Applies the method flags to a segmentation configuration.
+pub fn apply_method(m: &MethodArgs, c: &mut SegmentConfig) -> CmdResult {
+    c.method = if m.paper || m.method == MethodArg::Kmeans {
+        Method::KMeans
+    } else {
+        Method::Parts
+    };
+    if m.prolongated_band && c.method != Method::Parts {
+        return Err(input("--prolongated-band needs --method parts"));
+    }
+    c.merge_islands = !m.paper;
+    c.prolongated_band = m.prolongated_band;
+    Ok(())
+}
+
+/// The method flags as they would be typed, for batch settings.
+#[must_use]
+pub fn method_flags(m: &MethodArgs) -> String {
+    let mut out = String::new();
+    if m.paper {
+        out.push_str(" --paper");
+    } else if m.method == MethodArg::Kmeans {
+        out.push_str(" --method kmeans");
+    }
+    if m.prolongated_band {
+        out.push_str(" --prolongated-band");
+    }
+    out
 }

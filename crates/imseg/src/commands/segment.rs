@@ -231,7 +231,7 @@ fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
         EmbeddingArg::Scaled => EmbeddingKind::Scaled,
     };
     c.hierarchy = args.hierarchy;
-    c.merge_islands = !args.paper;
+    crate::commands::options::apply_method(&args.method, &mut c)?;
     c.refine.tol = args.tol;
     Ok(c)
 }
