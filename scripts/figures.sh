@@ -22,6 +22,20 @@ for p in 01 04 07; do
 done
 $B spectrum "$D/sumner_deformation_transfer/horse-poses/horse-01.obj.gz" --plot "$F/horse-spectrum.svg" >/dev/null
 
+# Parts before (k-means on eigenvectors, --method kmeans) and after (the default parts stages),
+# k = 2 (the benchmark's ByModel count for PSB 21, 22, 321, 322): our own cube with an attached
+# box and cup with a handle (scripts/cube_box.py), two dev cups and two dev mechanical parts.
+python3 scripts/cube_box.py "$F"
+for m in "cube-box:$F/cube-box.obj:y" "cup-handle:$F/cup-handle.obj:z" \
+         "psb21:$D/psb_dev/off/21.off:z" "psb22:$D/psb_dev/off/22.off:z" \
+         "psb321:$D/psb_dev/off/321.off:z" "psb322:$D/psb_dev/off/322.off:z"; do
+  IFS=: read -r n f up <<< "$m"
+  for method in kmeans parts; do
+    $B segment "$f" -k 2 --method "$method" --up "$up" --png "$F/$n-$method.png" --size 240 >/dev/null
+  done
+done
+rm "$F/cube-box.obj" "$F/cup-handle.obj"
+
 for m in "psb381:$D/psb_dev/off/381.off" "psb382:$D/psb_dev/off/382.off" \
          "horse:$D/sumner_deformation_transfer/horse-poses/horse-reference.obj.gz" \
          "armadillo:$D/odedstein_meshes/armadillo/armadillo.obj"; do

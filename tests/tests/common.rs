@@ -114,3 +114,92 @@ pub fn dumbbell(neck: f64, n_rings: usize, n_around: usize) -> TriangleSoup {
     }
     TriangleSoup::new(positions, triangles)
 }
+
+/// The closed surface of a set of unit voxels (`filled(x, y, z)` over `0..n` on each axis):
+/// one square of two triangles, oriented outwards, for every voxel face next to an empty
+/// voxel, corners welded on the lattice. The shapes used here have no two voxels touching
+/// along an edge alone, so the surface is a manifold.
+pub fn voxel_surface(n: i32, filled: impl Fn(i32, i32, i32) -> bool) -> TriangleSoup {
+    let inside = |x: i32, y: i32, z: i32| {
+        (0..n).contains(&x) && (0..n).contains(&y) && (0..n).contains(&z) && filled(x, y, z)
+    };
+    let mut index = std::collections::BTreeMap::new();
+    let mut positions = Vec::new();
+    let mut vertex = |p: [i32; 3]| -> u32 {
+        *index.entry(p).or_insert_with(|| {
+            positions.push(p.map(f64::from));
+            (positions.len() - 1) as u32
+        })
+    };
+    let mut triangles = Vec::new();
+    for x in 0..n {
+        for y in 0..n {
+            for z in 0..n {
+                if !inside(x, y, z) {
+                    continue;
+                }
+                for axis in 0..3 {
+                    for dir in [-1, 1] {
+                        let mut q = [x, y, z];
+                        q[axis] += dir;
+                        if inside(q[0], q[1], q[2]) {
+                            continue;
+                        }
+                        // The face's four corners, counter-clockwise seen from outside.
+                        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+                        let mut base = [x, y, z];
+                        if dir > 0 {
+                            base[axis] += 1;
+                        }
+                        let corner = |du: i32, dv: i32| {
+                            let mut c = base;
+                            c[u] += du;
+                            c[v] += dv;
+                            c
+                        };
+                        let mut quad = [corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)];
+                        if dir < 0 {
+                            quad.reverse();
+                        }
+                        let q = quad.map(&mut vertex);
+                        triangles.push([q[0], q[1], q[2]]);
+                        triangles.push([q[0], q[2], q[3]]);
+                    }
+                }
+            }
+        }
+    }
+    TriangleSoup::new(positions, triangles)
+}
+
+/// Taubin's λ|μ smoothing (λ = 0.5, μ = −0.53, uniform weights), `steps` pairs of passes:
+/// removes the voxel staircase while keeping the shape's size and its large folds.
+pub fn taubin(soup: &TriangleSoup, steps: usize) -> TriangleSoup {
+    let n = soup.positions.len();
+    let mut nbrs: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for t in &soup.triangles {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            nbrs[a as usize].push(b);
+            nbrs[b as usize].push(a);
+        }
+    }
+    for l in &mut nbrs {
+        l.sort_unstable();
+        l.dedup();
+    }
+    let mut p = soup.positions.clone();
+    for _ in 0..steps {
+        for f in [0.5, -0.53] {
+            let prev = p.clone();
+            for v in 0..n {
+                let m = nbrs[v].len() as f64;
+                for c in 0..3 {
+                    let avg = nbrs[v].iter().map(|&w| prev[w as usize][c]).sum::<f64>() / m;
+                    p[v][c] = prev[v][c] + f * (avg - prev[v][c]);
+                }
+            }
+        }
+    }
+    TriangleSoup::new(p, soup.triangles.clone())
+}

@@ -7,6 +7,7 @@ use imseg_halfedge::HalfedgeMesh;
 use imseg_lanczos::{LanczosConfig, Mass, lanczos};
 use imseg_laplacian::{MassKind, cotan_laplacian, mass_matrix};
 use imseg_segment::matching::best_matching_agreement;
+use imseg_segment::pipeline::Method;
 use imseg_segment::{KChoice, SegmentConfig, segment};
 
 #[test]
@@ -200,30 +201,124 @@ fn labels_do_not_depend_on_the_thread_count() {
     assert_eq!(labels[0], labels[1]);
 }
 
+/// The worst agreement, after optimal label matching, of poses 01, 04, 07 and 10 of a Sumner
+/// family with its reference pose, segmented with `config`.
+fn worst_pose_agreement(data: &std::path::Path, animal: &str, config: &SegmentConfig) -> f64 {
+    let dir = data.join(format!("sumner_deformation_transfer/{animal}-poses"));
+    let labels_of = |f: &str| {
+        let soup = common::read_clean(&dir.join(f));
+        segment(&soup.positions, &soup.triangles, config)
+            .unwrap()
+            .levels[0]
+            .face_labels
+            .clone()
+    };
+    let reference = labels_of(&format!("{animal}-reference.obj.gz"));
+    let mut worst = 1.0f64;
+    for pose in ["01", "04", "07", "10"] {
+        let labels = labels_of(&format!("{animal}-{pose}.obj.gz"));
+        assert_eq!(labels.len(), reference.len(), "poses share connectivity");
+        let agreement = best_matching_agreement(&labels, &reference, None).unwrap();
+        eprintln!(
+            "{animal}-{pose} vs the reference pose, {:?}, k = 7: {:.1} % of faces agree",
+            config.method,
+            100.0 * agreement
+        );
+        worst = worst.min(agreement);
+    }
+    worst
+}
+
 #[test]
-fn horse_poses_get_matching_segments() {
+fn horse_and_camel_poses_get_matching_segments() {
     let Some(data) = common::shared_data() else {
         return;
     };
-    let dir = data.join("sumner_deformation_transfer/horse-poses");
     let mut config = SegmentConfig::default();
     config.k = KChoice::Fixed(7); // the paper's horse (Table 1)
-    let labels: Vec<Vec<u32>> = ["horse-01.obj.gz", "horse-05.obj.gz"]
+    // The paper's k-means on eigenvectors is intrinsic, so it hardly moves with the pose.
+    config.method = Method::KMeans;
+    for animal in ["horse", "camel"] {
+        let worst = worst_pose_agreement(&data, animal, &config);
+        assert!(worst >= 0.95, "{animal}, k-means: pose consistency {worst}");
+    }
+    // The parts stages weigh creases, which joints make and unmake as they bend: which small
+    // parts survive the merging to 7 changes with the pose (worst pose 78 % on the horse and
+    // 86 % on the camel as measured; BENCHMARKS.md).
+    config.method = Method::Parts;
+    for (animal, floor) in [("horse", 0.75), ("camel", 0.80)] {
+        let worst = worst_pose_agreement(&data, animal, &config);
+        assert!(worst >= floor, "{animal}, parts: pose consistency {worst}");
+    }
+}
+
+/// The share of faces whose label matches `truth` after the best one-to-one label matching.
+fn agreement_with(labels: &[u32], truth: &[u32]) -> f64 {
+    best_matching_agreement(labels, truth, None).expect("same length")
+}
+
+/// Segments a voxel shape (smoothed) with k = 2 and returns the agreement with `part`, the
+/// per-face truth computed from the face centroid of the voxel (unsmoothed) surface.
+fn two_parts_of(
+    voxels: &imseg_halfedge::TriangleSoup,
+    part: impl Fn([f64; 3]) -> bool,
+    config: &SegmentConfig,
+) -> f64 {
+    let smooth = common::taubin(voxels, 10);
+    let truth: Vec<u32> = voxels
+        .triangles
         .iter()
-        .map(|f| {
-            let soup = common::read_clean(&dir.join(f));
-            segment(&soup.positions, &soup.triangles, &config)
-                .unwrap()
-                .levels[0]
-                .face_labels
-                .clone()
+        .map(|t| {
+            let c = [0, 1, 2].map(|i| {
+                t.iter()
+                    .map(|&v| voxels.positions[v as usize][i])
+                    .sum::<f64>()
+                    / 3.0
+            });
+            u32::from(part(c))
         })
         .collect();
-    assert_eq!(labels[0].len(), labels[1].len(), "poses share connectivity");
-    let agreement = best_matching_agreement(&labels[0], &labels[1], None).unwrap();
+    let result = segment(&smooth.positions, &smooth.triangles, config).expect("segments");
+    let level = &result.levels[0];
+    assert_eq!(level.n_segments, 2, "{:?}", level.segment_sizes);
+    agreement_with(&level.face_labels, &truth)
+}
+
+#[test]
+fn a_cube_with_an_attached_box_is_cut_at_the_crease() {
+    // A 12³ cube with a 5 × 4 × 4 box on its +x face: people cut the box off where it meets
+    // the cube (a concave crease), not the cube in half.
+    let voxels = common::voxel_surface(22, |x, y, z| {
+        let cube = (2..14).contains(&x) && (2..14).contains(&y) && (2..14).contains(&z);
+        let boxed = (14..19).contains(&x) && (6..10).contains(&y) && (6..10).contains(&z);
+        cube || boxed
+    });
+    let mut config = SegmentConfig::default();
+    config.k = KChoice::Fixed(2);
+    let a = two_parts_of(&voxels, |c| c[0] > 14.0 + 1e-9, &config);
     eprintln!(
-        "horse-01 vs horse-05, k = 7: {:.1}% of faces agree after matching",
-        100.0 * agreement
+        "cube with box: {:.1} % of the faces as people cut it",
+        100.0 * a
     );
-    assert!(agreement > 0.8, "pose consistency {agreement}");
+    assert!(a >= 0.97, "agreement {a}");
+}
+
+#[test]
+fn a_cup_loses_its_handle_as_one_part() {
+    // A thick-walled cylindrical cup (outer radius 8, inner 6, open at the top) with a loop
+    // handle on its side.
+    let c = 11.0;
+    let voxels = common::voxel_surface(30, |x, y, z| {
+        let (dx, dy) = (f64::from(x) + 0.5 - c, f64::from(y) + 0.5 - c);
+        let r2 = dx * dx + dy * dy;
+        let cup = r2 <= 64.0 && (2..18).contains(&z) && (r2 >= 36.0 || z < 4);
+        let handle_box = (18..24).contains(&x) && (10..12).contains(&y) && (5..15).contains(&z);
+        let hole = (18..22).contains(&x) && (7..13).contains(&z);
+        cup || (handle_box && !hole && r2 > 49.0)
+    });
+    let mut config = SegmentConfig::default();
+    config.k = KChoice::Fixed(2);
+    let a = two_parts_of(&voxels, |p| p[0] > c + 8.0 + 0.3, &config);
+    eprintln!("cup: {:.1} % of the faces as people cut it", 100.0 * a);
+    assert!(a >= 0.95, "agreement {a}");
 }

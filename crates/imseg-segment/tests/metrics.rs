@@ -388,3 +388,52 @@ fn psb_human_segmentations_obey_the_identities() {
     );
     eprintln!("psb 182: human vs the other humans {human:?}; one segment {one:?}");
 }
+
+#[test]
+fn psb_dev_humans_against_each_other_match_the_benchmark_figures() {
+    // Each human segmentation scored against the model's others, mean per model, then over
+    // the 38 dev models: the benchmark's definitions give 1 − RI 0.092, GCE 0.069, LCE 0.045.
+    let data = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"));
+    let dir = data.join("psb_dev");
+    if !dir.exists() {
+        eprintln!("skipping: {} not found", dir.display());
+        return;
+    }
+    let mut models: Vec<_> = std::fs::read_dir(dir.join("off"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    models.sort();
+    let per_model: Vec<[f64; 3]> = models
+        .iter()
+        .map(|off| {
+            let (p, t) = read_off(off);
+            let id = off.file_stem().unwrap().to_str().unwrap().to_string();
+            let mut segs: Vec<_> = std::fs::read_dir(dir.join("seg").join(&id))
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .collect();
+            segs.sort();
+            let truths: Vec<Vec<u32>> = segs.iter().map(|s| read_seg(s)).collect();
+            let mut sum = [0.0; 3];
+            for i in 0..truths.len() {
+                let others: Vec<Vec<u32>> = (0..truths.len())
+                    .filter(|&j| j != i)
+                    .map(|j| truths[j].clone())
+                    .collect();
+                let m = evaluate_many(&p, &t, &truths[i], &others).unwrap();
+                sum[0] += m.rand_index_error;
+                sum[1] += m.gce;
+                sum[2] += m.lce;
+            }
+            sum.map(|x| x / truths.len() as f64)
+        })
+        .collect();
+    assert_eq!(per_model.len(), 38);
+    let mean = |i: usize| per_model.iter().map(|m| m[i]).sum::<f64>() / per_model.len() as f64;
+    let (ri, gce, lce) = (mean(0), mean(1), mean(2));
+    eprintln!("humans on the dev models: 1 − RI {ri:.4}, GCE {gce:.4}, LCE {lce:.4}");
+    assert!((ri - 0.092).abs() < 0.0015, "1 − RI {ri}");
+    assert!((gce - 0.069).abs() < 0.0015, "GCE {gce}");
+    assert!((lce - 0.045).abs() < 0.0015, "LCE {lce}");
+}

@@ -461,6 +461,7 @@ fn model_report(
         "settings": ctx.settings,
         "k": level.k,
         "chosen_k": r.chosen_k,
+        "parts": r.parts.as_ref().map(|p| json!({"pieces": p.pieces, "k_from_merges": p.k_from_merges, "snap": p.snap, "merges": p.merges.merges.len()})),
         "segments": level.n_segments,
         "segment_sizes": level.segment_sizes,
         "faces_moved": level.faces_moved,

@@ -66,28 +66,6 @@ pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
     Ok(c)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use clap::Parser;
-
-    /// The band flags alone, as every command that takes them parses them.
-    #[derive(Parser)]
-    struct Band {
-        #[command(flatten)]
-        band: BandOptions,
-    }
-
-    #[test]
-    fn band_flags_default_to_the_library_defaults() {
-        // The flags repeat the library's defaults as literals (for `--help`); this keeps the
-        // two from drifting apart.
-        let parsed = Band::try_parse_from(["imseg"]).expect("no flags parse");
-        let config = band_config(&parsed.band).expect("the defaults are valid");
-        assert_eq!(config, BandConfig::default());
-    }
-}
-
 /// Applies the method flags to a segmentation configuration.
 pub fn apply_method(m: &MethodArgs, c: &mut SegmentConfig) -> CmdResult {
     c.method = if m.paper || m.method == MethodArg::Kmeans {
@@ -116,4 +94,26 @@ pub fn method_flags(m: &MethodArgs) -> String {
         out.push_str(" --prolongated-band");
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    /// The band flags alone, as every command that takes them parses them.
+    #[derive(Parser)]
+    struct Band {
+        #[command(flatten)]
+        band: BandOptions,
+    }
+
+    #[test]
+    fn band_flags_default_to_the_library_defaults() {
+        // The flags repeat the library's defaults as literals (for `--help`); this keeps the
+        // two from drifting apart.
+        let parsed = Band::try_parse_from(["imseg"]).expect("no flags parse");
+        let config = band_config(&parsed.band).expect("the defaults are valid");
+        assert_eq!(config, BandConfig::default());
+    }
 }

@@ -276,6 +276,9 @@ fn report(r: &Segmentation, loaded: &Loaded, input_labels: &[Vec<u32>]) -> serde
         "zero_eigenvalues": r.n_zero_eigenvalues,
         "candidates": r.candidates.iter().map(|c| json!({"k": c.k, "score": c.score, "gap": c.gap})).collect::<Vec<_>>(),
         "chosen_k": r.chosen_k,
+        "method": if r.parts.is_some() { "parts" } else { "kmeans" },
+        // The parts stages: over-segmentation, snapping energies, pieces and every merge.
+        "parts": r.parts,
         "refinement": r.refinement,
         "eigenvalues": r.eigenvalues,
         "residuals": r.residuals,
@@ -331,6 +334,22 @@ fn human(r: &Segmentation, loaded: &Loaded) -> String {
         .map(|c| c.k.to_string())
         .collect();
     let _ = writeln!(out, "gap candidates (best first): {}", cands.join(", "));
+    if let Some(p) = &r.parts {
+        let _ = writeln!(
+            out,
+            "parts: {} clusters snapped to creases (energy {:.4e} → {:.4e}), {} pieces merged to {}{}",
+            p.over_segmentation.clusters,
+            p.snap.expansion.energy_before,
+            p.snap.expansion.energy_after,
+            p.pieces,
+            r.levels[0].n_segments,
+            if p.k_from_merges {
+                " (k read off the merges)"
+            } else {
+                ""
+            }
+        );
+    }
     if let Some(f) = &r.refinement {
         let last = f.residual_history.last().copied().unwrap_or(f64::NAN);
         let _ = writeln!(
@@ -352,10 +371,10 @@ fn human(r: &Segmentation, loaded: &Loaded) -> String {
             l.k,
             l.n_segments,
             l.segment_sizes,
-            if l.faces_moved > 0 {
-                format!(", {} faces moved by island merging", l.faces_moved)
-            } else {
-                String::new()
+            match (l.faces_moved, r.parts.is_some()) {
+                (0, _) => String::new(),
+                (n, true) => format!(", {n} faces moved by the snapping to creases"),
+                (n, false) => format!(", {n} faces moved by island merging"),
             }
         );
     }
