@@ -98,7 +98,7 @@ pub fn kmeans(
     k: usize,
     config: &KMeansConfig,
 ) -> Result<Clustering, SegmentError> {
-    run(points, d, k, None, config)
+    run(points, d, k, None, None, config)
 }
 
 /// Weighted k-means: point `i` counts with weight `weights[i]` (e.g. its lumped vertex mass, so
@@ -133,7 +133,38 @@ pub fn kmeans_weighted(
     weights: &[f64],
     config: &KMeansConfig,
 ) -> Result<Clustering, SegmentError> {
-    run(points, d, k, Some(weights), config)
+    run(points, d, k, Some(weights), None, config)
+}
+
+/// [`kmeans`] from given starting centres (`seeds`, row-major `k × d`) instead of the
+/// furthest-point seeds: Lloyd iterations as in [`kmeans_weighted`] step 2 and 3. For
+/// centres found on a coarser sampling of the same points, which a few passes refine.
+///
+/// # Errors
+/// As [`kmeans`], plus [`SegmentError::RaggedPoints`] when `seeds` is not a multiple of d and
+/// [`SegmentError::NonFinite`] for a NaN/∞ seed.
+pub fn kmeans_from(
+    points: &[f64],
+    d: usize,
+    seeds: &[f64],
+    config: &KMeansConfig,
+) -> Result<Clustering, SegmentError> {
+    if d == 0 {
+        return Err(SegmentError::ZeroDimension);
+    }
+    if seeds.len() % d != 0 {
+        return Err(SegmentError::RaggedPoints {
+            len: seeds.len(),
+            d,
+        });
+    }
+    if let Some(i) = seeds.iter().position(|x| !x.is_finite()) {
+        return Err(SegmentError::NonFinite {
+            what: "k-means seeds",
+            index: i / d,
+        });
+    }
+    run(points, d, seeds.len() / d, None, Some(seeds), config)
 }
 
 fn run(
@@ -141,10 +172,14 @@ fn run(
     d: usize,
     k: usize,
     weights: Option<&[f64]>,
+    seeds: Option<&[f64]>,
     config: &KMeansConfig,
 ) -> Result<Clustering, SegmentError> {
     let n = validate(points, d, k, weights)?;
-    let mut centroids = furthest_point_seeds(points, d, k, weights)?;
+    let mut centroids = match seeds {
+        Some(s) => s.to_vec(),
+        None => furthest_point_seeds(points, d, k, weights)?,
+    };
     let scale = points.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let mut state = State::new(n, d, k, scale);
     let mut iterations = 0;

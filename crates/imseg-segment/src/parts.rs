@@ -21,6 +21,7 @@
 
 use std::cmp::Ordering;
 use std::collections::{BTreeMap, BinaryHeap};
+use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -28,7 +29,7 @@ use serde::Serialize;
 use crate::SegmentError;
 use crate::dual::DualGraph;
 use crate::expansion::{ExpansionConfig, ExpansionReport, alpha_expansion};
-use crate::kmeans::{KMeansConfig, kmeans};
+use crate::kmeans::{KMeansConfig, kmeans, kmeans_from, kmeans_weighted};
 use crate::labels::{UnionFind, face_labels};
 
 /// How `k` is read off the merges for `-k auto` ([`k_from_merges`]).
@@ -94,7 +95,10 @@ pub struct PartsConfig {
     pub full_moves: bool,
     /// The automatic-k rule.
     pub auto_k: AutoK,
-    /// k-means of the over-segmentation.
+    /// k-means of the over-segmentation on the mesh: at most 30 Lloyd passes by default. The
+    /// graph cut moves the boundaries afterwards, and the late passes move few points (dev
+    /// models, `-k from-gt`: 1 − RI 0.152 with 300 passes from furthest-point seeds, 0.152
+    /// with 30; 0.143 with 30 from the proxy's centres, 0.156 with 10).
     pub kmeans: KMeansConfig,
 }
 
@@ -111,7 +115,10 @@ impl Default for PartsConfig {
             band_rings: None,
             full_moves: false,
             auto_k: AutoK::default(),
-            kmeans: KMeansConfig::default(),
+            kmeans: KMeansConfig {
+                max_iter: 30,
+                ..KMeansConfig::default()
+            },
         }
     }
 }
@@ -194,6 +201,59 @@ pub fn over_segment(
     ))
 }
 
+/// Where the over-segmentation's clusters come from.
+#[derive(Debug, Clone, Copy)]
+pub enum ClusterSource<'a> {
+    /// k-means of the mesh's own vertex embedding.
+    Mesh,
+    /// k-means of the proxy's vertices (`points`, row-major `n_c × d`, the same embedding on
+    /// the proxy, each vertex weighted by its area), then one assignment of every mesh vertex
+    /// to the nearest centre.
+    Proxy {
+        /// The proxy's embedding.
+        points: &'a [f64],
+        /// Area of each proxy vertex.
+        weights: &'a [f64],
+    },
+}
+
+/// [`over_segment`] with centres found on the proxy: weighted k-means of the proxy's
+/// embedding (to convergence: the proxy has ~2000 vertices whatever the mesh), then Lloyd
+/// passes on the mesh from those centres (`config.max_iter` at most) and faces by majority.
+/// From furthest-point seeds the mesh's own k-means needs hundreds of passes at K = 30
+/// (4 s of Igea's 134k vertices); from the proxy's centres a few dozen settle it.
+///
+/// # Errors
+/// As [`kmeans_weighted`] and [`face_labels`].
+pub fn over_segment_from_proxy(
+    proxy_points: &[f64],
+    proxy_weights: &[f64],
+    points: &[f64],
+    d: usize,
+    triangles: &[[u32; 3]],
+    clusters: usize,
+    config: &KMeansConfig,
+) -> Result<(Vec<u32>, OverSegmentReport), SegmentError> {
+    let coarse = kmeans_weighted(
+        proxy_points,
+        d,
+        clusters,
+        proxy_weights,
+        &KMeansConfig::default(),
+    )?;
+    let c = kmeans_from(points, d, &coarse.centroids, config)?;
+    let (vertex, centres) = (&c.labels, &c.centroids);
+    let faces = face_labels(triangles, vertex, points, d, centres)?;
+    Ok((
+        faces,
+        OverSegmentReport {
+            clusters,
+            kmeans_iterations: c.iterations,
+            kmeans_converged: c.converged,
+        },
+    ))
+}
+
 /// What the snapping did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SnapReport {
@@ -201,6 +261,8 @@ pub struct SnapReport {
     pub temperature: f64,
     /// Band of each move in dual-graph steps (`null`: unlimited).
     pub band_rings: Option<usize>,
+    /// Seconds spent on the data term (centres, distances, temperature).
+    pub data_seconds: f64,
     /// The expansion's energies and moves.
     #[serde(flatten)]
     pub expansion: ExpansionReport,
@@ -219,14 +281,12 @@ fn face_point(points: &[f64], d: usize, t: &[u32; 3], out: &mut [f64]) {
     }
 }
 
-fn dist2(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
-}
-
 /// Snaps the labels' boundaries to creases: Potts alpha-expansion with data term
 /// `D(f, l) = −ln softmax_l(−‖Y_f − μ_l‖² / T)` (`Y_f` the mean embedding of f's vertices,
 /// `μ_l` the area-weighted centre of label l, `T` = `temperature_factor` × the mean over faces
-/// of `‖Y_f − μ_{l_f}‖²`) and the Potts weights `weights`.
+/// of `‖Y_f − μ_{l_f}‖²`) and the Potts weights `weights`. The softmax's normalizer is the
+/// same for every label of a face, so no move depends on it; it is left out of the energies
+/// reported.
 ///
 /// `labels` (values in `0..n_labels`) are changed in place.
 pub fn snap_to_creases(
@@ -240,6 +300,7 @@ pub fn snap_to_creases(
     config: &PartsConfig,
 ) -> SnapReport {
     let n_f = triangles.len();
+    let t = Instant::now();
     // Area-weighted centres, summed chunk by chunk in a fixed order.
     let partial: Vec<(Vec<f64>, Vec<f64>)> = (0..n_f.div_ceil(CHUNK_FACES))
         .into_par_iter()
@@ -276,37 +337,37 @@ pub fn snap_to_creases(
             }
         }
     }
-    // Squared distances of every face to every centre, kept as f32 (F × K can be large).
-    let dists: Vec<f32> = (0..n_f)
+    // ‖Y_f − μ_l‖², with Y_f formed on the fly: a move reads only its band's faces, so an
+    // F × K table would cost more than it saves.
+    let dist = |f: usize, l: u32| -> f64 {
+        let t = &triangles[f];
+        let (a, b, c) = (t[0] as usize * d, t[1] as usize * d, t[2] as usize * d);
+        let mu = &centres[l as usize * d..(l as usize + 1) * d];
+        (0..d)
+            .map(|j| {
+                let y = (points[a + j] + points[b + j] + points[c + j]) / 3.0 - mu[j];
+                y * y
+            })
+            .sum()
+    };
+    // Summed over fixed chunks in order, so the same on any thread count.
+    let own: f64 = (0..n_f.div_ceil(CHUNK_FACES))
         .into_par_iter()
-        .flat_map_iter(|f| {
-            let mut y = vec![0.0; d];
-            face_point(points, d, &triangles[f], &mut y);
-            (0..n_labels)
-                .map(|l| dist2(&y, &centres[l * d..(l + 1) * d]) as f32)
-                .collect::<Vec<_>>()
+        .map(|c| {
+            (c * CHUNK_FACES..((c + 1) * CHUNK_FACES).min(n_f))
+                .map(|f| dist(f, labels[f]))
+                .sum::<f64>()
         })
-        .collect();
-    let own: f64 = (0..n_f)
-        .map(|f| f64::from(dists[f * n_labels + labels[f] as usize]))
+        .collect::<Vec<f64>>()
+        .iter()
         .sum::<f64>()
         / n_f.max(1) as f64;
     let temperature = (config.temperature_factor * own).max(f64::MIN_POSITIVE);
-    // D(f, l) = d_fl / T + ln Σ_m exp(−d_fm / T), the log-sum-exp shifted by the smallest d.
-    let lse: Vec<f64> = (0..n_f)
-        .into_par_iter()
-        .map(|f| {
-            let row = &dists[f * n_labels..(f + 1) * n_labels];
-            let m = row.iter().copied().fold(f32::INFINITY, f32::min);
-            let s: f64 = row
-                .iter()
-                .map(|&x| (-(f64::from(x) - f64::from(m)) / temperature).exp())
-                .sum();
-            -f64::from(m) / temperature + s.ln()
-        })
-        .collect();
-    let data =
-        |f: usize, l: u32| f64::from(dists[f * n_labels + l as usize]) / temperature + lse[f];
+    // D(f, l) = d_fl / T + ln Σ_m exp(−d_fm / T). The log-sum-exp is the same for every label
+    // of a face, so no move depends on it: it is left out, and the energies reported are the
+    // Potts energy less the constant Σ_f ln Σ_m exp(−d_fm / T).
+    let data = |f: usize, l: u32| dist(f, l) / temperature;
+    let data_seconds = t.elapsed().as_secs_f64();
     let rings = if config.full_moves {
         None
     } else {
@@ -326,6 +387,7 @@ pub fn snap_to_creases(
     SnapReport {
         temperature,
         band_rings: rings,
+        data_seconds,
         expansion,
     }
 }
@@ -559,6 +621,19 @@ pub struct PartsReport {
     pub k: usize,
     /// Whether k was read off the merges.
     pub k_from_merges: bool,
+    /// Wall time of each sub-stage, seconds.
+    pub seconds: PartsSeconds,
+}
+
+/// Wall time of the sub-stages of [`parts`], seconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PartsSeconds {
+    /// [`over_segment`].
+    pub over_segment: f64,
+    /// [`snap_to_creases`].
+    pub snap: f64,
+    /// [`split_connected`] and [`merge_sequence`].
+    pub merge: f64,
 }
 
 /// The pieces after snapping and splitting, with the hierarchy over them.
@@ -578,8 +653,9 @@ impl Parts {
     }
 }
 
-/// The whole stage: over-segmentation of the embedding (`points`, `n × d`), snapping, split
-/// and the merge hierarchy. `k`: the wanted count, or `None` to read it off the merges.
+/// The whole stage: over-segmentation of the embedding (`points`, `n × d`; centres from
+/// `source`), snapping, split and the merge hierarchy. `k`: the wanted count, or `None` to
+/// read it off the merges.
 ///
 /// # Errors
 /// As [`over_segment`].
@@ -588,6 +664,7 @@ pub fn parts(
     points: &[f64],
     d: usize,
     triangles: &[[u32; 3]],
+    source: ClusterSource<'_>,
     k: Option<usize>,
     config: &PartsConfig,
 ) -> Result<Parts, SegmentError> {
@@ -598,7 +675,29 @@ pub fn parts(
     }
     .min(n_vertices)
     .max(1);
-    let (mut labels, over) = over_segment(points, d, triangles, clusters, &config.kmeans)?;
+    let mut seconds = PartsSeconds::default();
+    let t = Instant::now();
+    let config_kmeans = &config.kmeans;
+    let (mut labels, over) = match source {
+        ClusterSource::Mesh => over_segment(points, d, triangles, clusters, config_kmeans)?,
+        ClusterSource::Proxy {
+            points: proxy,
+            weights,
+        } => {
+            let n_proxy = proxy.len() / d.max(1);
+            over_segment_from_proxy(
+                proxy,
+                weights,
+                points,
+                d,
+                triangles,
+                clusters.min(n_proxy).max(1),
+                config_kmeans,
+            )?
+        }
+    };
+    seconds.over_segment = t.elapsed().as_secs_f64();
+    let t = Instant::now();
     let weights = crease_weights(dual, config);
     let snap = snap_to_creases(
         dual,
@@ -615,8 +714,11 @@ pub fn parts(
         used[l as usize] = true;
     }
     let labels_emptied = used.iter().filter(|&&u| !u).count();
+    seconds.snap = t.elapsed().as_secs_f64();
+    let t = Instant::now();
     let (pieces, n0) = split_connected(dual, &labels);
     let merges = merge_sequence(dual, &pieces, n0, &weights.cut);
+    seconds.merge = t.elapsed().as_secs_f64();
     let (k, from_merges) = match k {
         Some(k) => (k, false),
         None => (k_from_merges(&merges, &config.auto_k), true),
@@ -631,6 +733,7 @@ pub fn parts(
             merges,
             k,
             k_from_merges: from_merges,
+            seconds,
         },
     })
 }

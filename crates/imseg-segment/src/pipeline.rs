@@ -17,7 +17,7 @@ use crate::labels::{
     FaceTopology, IslandConfig, IslandReport, face_labels, merge_islands_on, relabel_compact,
     split_by_components,
 };
-use crate::parts::{Parts, PartsConfig, PartsReport, parts};
+use crate::parts::{ClusterSource, Parts, PartsConfig, PartsReport, parts};
 use crate::pipeline_error::PipelineError;
 use crate::refine::{FineSystem, RefineConfig, RefineReport, prepare_fine, refine};
 use crate::reorder::{Reordering, morton_order};
@@ -290,6 +290,7 @@ pub fn segment(
         let t = Instant::now();
         let refined = refinement.is_some().then_some(&fine);
         let (points, d) = band_embedding(&band, refined, n_zero, work_positions.len());
+        let proxy = proxy_embedding(&band, n_zero);
         timings.push("embedding", t);
         drop(work_positions);
         let t = Instant::now();
@@ -297,7 +298,22 @@ pub fn segment(
             KChoice::Auto => None,
             KChoice::Fixed(_) => Some(k_max),
         };
-        let found = parts(dual, &points, d, &work_triangles, wanted, &config.parts)?;
+        let source = match &proxy {
+            Some((p, w)) => ClusterSource::Proxy {
+                points: p,
+                weights: w,
+            },
+            None => ClusterSource::Mesh,
+        };
+        let found = parts(
+            dual,
+            &points,
+            d,
+            &work_triangles,
+            source,
+            wanted,
+            &config.parts,
+        )?;
         timings.push("parts", t);
         chosen_k = found.report.k;
         let level_ks = if config.hierarchy {
@@ -422,6 +438,36 @@ fn band_embedding(
         }
     });
     (points, d)
+}
+
+/// The band's embedding on the proxy itself (the same columns and scales as
+/// [`band_embedding`]) with each proxy vertex's area (a third of its faces'), or `None`
+/// without a proxy.
+fn proxy_embedding(band: &Band, n_zero: usize) -> Option<(Vec<f64>, Vec<f64>)> {
+    let proxy = band.proxy.as_ref()?;
+    let values = band.eigenvalues();
+    let n_c = proxy.positions.len();
+    let (points, _) = embed(
+        band.pairs.eigenvectors.as_slice(),
+        n_c,
+        values,
+        values.len(),
+        n_zero,
+        EmbeddingKind::Scaled,
+    );
+    let mut weights = vec![0.0; n_c];
+    for t in &proxy.triangles {
+        let a = imseg_halfedge::geometry::face_area(&proxy.positions, t) / 3.0;
+        for &v in t {
+            weights[v as usize] += a;
+        }
+    }
+    // A proxy vertex of zero area (never after decimation of a clean mesh) still counts a bit.
+    let floor = weights.iter().copied().fold(0.0f64, f64::max) * 1e-12;
+    for w in &mut weights {
+        *w = w.max(floor).max(f64::MIN_POSITIVE);
+    }
+    Some((points, weights))
 }
 
 /// One level of [`Method::Parts`]: the merge hierarchy cut at `k`.
