@@ -260,3 +260,31 @@ fn input_errors_are_reported() {
         SegmentError::TooFewDistinctPoints { k: 3, distinct: 2 }
     );
 }
+
+#[test]
+fn kmeans_from_converged_centres_stops_at_once_with_the_same_clusters() {
+    // Three blobs on a line; k-means converges, then restarting from its centres changes
+    // nothing.
+    let points: Vec<f64> = (0..30)
+        .map(|i| f64::from(i % 10) * 0.1 + f64::from(i / 10) * 5.0)
+        .collect();
+    let first = imseg_segment::kmeans::kmeans(&points, 1, 3, &KMeansConfig::default()).unwrap();
+    assert!(first.converged);
+    let again =
+        imseg_segment::kmeans::kmeans_from(&points, 1, &first.centroids, &KMeansConfig::default())
+            .unwrap();
+    assert!(again.converged);
+    // One pass assigns, the next finds nothing to change.
+    assert_eq!(again.iterations, 2);
+    assert_eq!(again.labels, first.labels);
+    assert_eq!(again.centroids, first.centroids);
+    // Bad seeds are refused, not trusted.
+    assert!(
+        imseg_segment::kmeans::kmeans_from(&points, 1, &[0.0, f64::NAN], &KMeansConfig::default())
+            .is_err()
+    );
+    assert!(
+        imseg_segment::kmeans::kmeans_from(&points, 2, &[0.0, 1.0, 2.0], &KMeansConfig::default())
+            .is_err()
+    );
+}
