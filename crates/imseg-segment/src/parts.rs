@@ -47,7 +47,8 @@ pub struct AutoK {
     /// The next merge must remove a boundary whose mean crease cost `−ln a` is below this
     /// (a real crease: `a > e^−4`, a fold of more than 3.3°).
     pub max_crease: f64,
-    /// The smaller part of the next merge must cover at least this share of the area.
+    /// The smaller part of the next merge must cover at least this share of the area; a
+    /// segment below it is a sliver, merged before any other ([`merge_sequence`]).
     pub min_area_share: f64,
 }
 
@@ -443,6 +444,8 @@ impl MergeSequence {
 
 #[derive(Debug, PartialEq)]
 struct Candidate {
+    /// One of the two is a sliver (below the area share): such merges come first.
+    sliver: bool,
     gain: f64,
     s: u32,
     t: u32,
@@ -451,9 +454,10 @@ struct Candidate {
 impl Eq for Candidate {}
 impl Ord for Candidate {
     fn cmp(&self, o: &Self) -> Ordering {
-        // Largest gain first; ties to the smaller pair.
-        self.gain
-            .total_cmp(&o.gain)
+        // Slivers first, then the largest gain; ties to the smaller pair.
+        self.sliver
+            .cmp(&o.sliver)
+            .then_with(|| self.gain.total_cmp(&o.gain))
             .then_with(|| o.s.cmp(&self.s))
             .then_with(|| o.t.cmp(&self.t))
     }
@@ -467,11 +471,20 @@ impl PartialOrd for Candidate {
 /// Merges adjacent segments greedily, the pair with the largest gain
 /// `B_S/A_S + B_T/A_T − (B_S + B_T − 2 W_ST)/(A_S + A_T)` first (B: the crease cost `cut` summed
 /// over a segment's boundary, W_ST over the boundary S and T share, A: area), until no two
-/// segments touch.
+/// segments touch. Pairs where one segment covers less than `sliver_share` of the area come
+/// before all others (by gain among themselves): a sliver is no part, whatever its boundary
+/// costs — a folded-over triangle has a boundary of zero crease cost, which no gain would
+/// ever remove.
 ///
 /// `labels` must be numbered `0..n` (as [`split_connected`] gives them).
 #[must_use]
-pub fn merge_sequence(dual: &DualGraph, labels: &[u32], n: usize, cut: &[f64]) -> MergeSequence {
+pub fn merge_sequence(
+    dual: &DualGraph,
+    labels: &[u32],
+    n: usize,
+    cut: &[f64],
+    sliver_share: f64,
+) -> MergeSequence {
     let mut area = vec![0.0; n];
     for (f, &l) in labels.iter().enumerate() {
         area[l as usize] += dual.areas[f];
@@ -501,12 +514,16 @@ pub fn merge_sequence(dual: &DualGraph, labels: &[u32], n: usize, cut: &[f64]) -
         );
         boundary[s] / a_s + boundary[t] / a_t - (boundary[s] + boundary[t] - 2.0 * w) / (a_s + a_t)
     };
+    let is_sliver = |area: &[f64], s: u32, t: u32| {
+        area[s as usize].min(area[t as usize]) < sliver_share * total
+    };
     let mut version = vec![0u32; n];
     let mut heap = BinaryHeap::new();
     for s in 0..n as u32 {
         for (&t, &(w, _)) in &shared[s as usize] {
             if s < t {
                 heap.push(Candidate {
+                    sliver: is_sliver(&area, s, t),
                     gain: gain(&area, &boundary, s, t, w),
                     s,
                     t,
@@ -551,6 +568,7 @@ pub fn merge_sequence(dual: &DualGraph, labels: &[u32], n: usize, cut: &[f64]) -
         for (&u, &(wu, _)) in &shared[s as usize] {
             let (a, b) = if s < u { (s, u) } else { (u, s) };
             heap.push(Candidate {
+                sliver: is_sliver(&area, a, b),
                 gain: gain(&area, &boundary, a, b, wu),
                 s: a,
                 t: b,
@@ -717,7 +735,13 @@ pub fn parts(
     seconds.snap = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let (pieces, n0) = split_connected(dual, &labels);
-    let merges = merge_sequence(dual, &pieces, n0, &weights.cut);
+    let merges = merge_sequence(
+        dual,
+        &pieces,
+        n0,
+        &weights.cut,
+        config.auto_k.min_area_share,
+    );
     seconds.merge = t.elapsed().as_secs_f64();
     let (k, from_merges) = match k {
         Some(k) => (k, false),
@@ -812,13 +836,34 @@ mod tests {
                 }
             })
             .collect();
-        let seq = merge_sequence(&dual, &labels, 3, &w.cut);
+        let seq = merge_sequence(&dual, &labels, 3, &w.cut, 0.0);
         assert_eq!(seq.merges.len(), 2);
         assert_eq!((seq.merges[0].into, seq.merges[0].from), (0, 1), "{seq:?}");
         assert!(seq.merges[0].crease > seq.merges[1].crease);
         let (two, n) = labels_at(&labels, &seq, 2);
         assert_eq!(n, 2);
         assert!(two.iter().zip(&labels).all(|(&a, &b)| (a == 1) == (b == 2)));
+    }
+
+    #[test]
+    fn slivers_merge_first() {
+        let (p, t) = valley(6, 3);
+        let dual = dual_graph(&p, &t);
+        let w = crease_weights(&dual, &PartsConfig::default());
+        // Left flat half, the raised half, and one triangle of the raised half on its own
+        // (0.5 of the area 12: a 4 % share) along the crease, where its boundary is cheapest.
+        let mut labels: Vec<u32> = (0..t.len()).map(|f| u32::from(f >= 12)).collect();
+        labels[12] = 2;
+        let by_gain = merge_sequence(&dual, &labels, 3, &w.cut, 0.0);
+        let sliver_first = merge_sequence(&dual, &labels, 3, &w.cut, 0.05);
+        let first = sliver_first.merges[0];
+        assert!(first.from == 2 || first.into == 2, "{sliver_first:?}");
+        assert!(first.area_share < 0.05);
+        assert_eq!(by_gain.merges.len(), 2);
+        // At two segments the sliver rule leaves the two halves.
+        let (two, n) = labels_at(&labels, &sliver_first, 2);
+        assert_eq!(n, 2);
+        assert_eq!(two.iter().filter(|&&l| l == two[0]).count(), 12);
     }
 
     #[test]
