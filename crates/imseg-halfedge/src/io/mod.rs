@@ -35,6 +35,7 @@ mod off;
 mod ply;
 mod ply_write;
 mod seg;
+mod stl;
 mod text;
 
 use std::fs::File;
@@ -48,6 +49,7 @@ pub use off::{read_off, write_off};
 pub use ply::read_ply;
 pub use ply_write::{PlyOptions, write_ply};
 pub use seg::{read_seg, write_seg};
+pub use stl::write_stl;
 
 use crate::TriangleSoup;
 
