@@ -39,6 +39,17 @@ pub enum ReadError {
         /// What was expected and what was found.
         message: String,
     },
+    /// A line longer than the readers accept ([`MAX_LINE_BYTES`](crate::io::MAX_LINE_BYTES));
+    /// found after buffering at most that many bytes of it.
+    #[error(
+        "line {line} is longer than {max} bytes (the longest line a text mesh or label file may have)"
+    )]
+    LineTooLong {
+        /// 1-based line number.
+        line: usize,
+        /// The limit in bytes.
+        max: usize,
+    },
     /// A malformed header (OFF magic or count line, PLY header).
     #[error("line {line}: bad header: {message}")]
     Header {

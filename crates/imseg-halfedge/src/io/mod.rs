@@ -13,7 +13,13 @@
 //!   [`clean()`](crate::clean())'s job, which keeps the index maps).
 //! - Writers ([`write_off`], [`write_obj`], [`write_ply`], [`write_seg`]) take any [`Write`] and
 //!   return [`std::io::Error`]; [`write_atomically`] and [`write_path`] create files that either
-//!   appear complete or not at all, and name the path in a [`WriteError`].
+//!   appear complete or not at all, and name the path in a [`WriteError`]; [`stage`] and
+//!   [`Staged::commit`] do the same for a set of files that must appear together. Symbolic
+//!   links are followed, and an existing destination that is not a regular file (a device, a
+//!   FIFO) is written through instead of replaced.
+//! - Text readers skip a UTF-8 byte-order mark and refuse lines longer than
+//!   [`MAX_LINE_BYTES`] ([`ReadError::LineTooLong`]); only regular files get the size checks,
+//!   pipes and FIFOs are streamed ([`read_stream`] reads standard input).
 //!
 //! ```
 //! use imseg_halfedge::io::{read, write_off, Format};
@@ -41,13 +47,14 @@ use std::fs::File;
 use std::io::{self, BufRead, BufReader, Write};
 use std::path::Path;
 
-pub use atomic::write_atomically;
+pub use atomic::{Staged, stage, write_atomically};
 pub use error::{ReadError, WriteError};
 pub use obj::{read_obj, write_obj};
 pub use off::{read_off, write_off};
 pub use ply::read_ply;
 pub use ply_write::{PlyOptions, write_ply};
 pub use seg::{read_seg, write_seg};
+pub use text::MAX_LINE_BYTES;
 
 use crate::TriangleSoup;
 
@@ -107,25 +114,52 @@ fn read_sized<R: BufRead>(
 }
 
 /// Opens `path` for reading, decompressing it if the name ends in `.gz`; returns the reader
-/// and the data size when known (uncompressed files only).
+/// and the data size when known (uncompressed regular files only: a FIFO, a character device
+/// or a socket reports a size that is not its data's, so it is streamed like a pipe).
 fn open(path: &Path) -> Result<(Box<dyn BufRead>, Option<u64>), ReadError> {
     let file = File::open(path)?;
-    let size = file.metadata()?.len();
-    let mut reader = BufReader::with_capacity(1 << 16, file);
-    if !is_gz(path) {
-        return Ok((Box::new(reader), Some(size)));
+    let meta = file.metadata()?;
+    let size = meta.is_file().then(|| meta.len());
+    let reader = BufReader::with_capacity(1 << 16, file);
+    if is_gz(path) {
+        Ok((gunzip(reader, true)?, None))
+    } else {
+        Ok((Box::new(reader), size))
     }
-    // Peek at the magic without consuming it (fill_buf returns at least 2 bytes unless the
-    // file is shorter, as the buffer is far larger).
+}
+
+/// The inflated data of `reader` if it starts with the gzip magic; otherwise `reader` itself,
+/// or [`ReadError::NotGzip`] when `required`.
+fn gunzip<R: BufRead + Send + 'static>(
+    mut reader: R,
+    required: bool,
+) -> Result<Box<dyn BufRead>, ReadError> {
+    // Peek at the magic without consuming it (a pipe may deliver fewer bytes per fill).
     let head = reader.fill_buf()?;
-    if !head.starts_with(&[0x1f, 0x8b]) {
-        return Err(ReadError::NotGzip {
-            first: head.iter().take(2).copied().collect(),
-        });
+    let gzip = head.starts_with(&[0x1f, 0x8b]);
+    if !gzip {
+        if required {
+            return Err(ReadError::NotGzip {
+                first: head.iter().take(2).copied().collect(),
+            });
+        }
+        return Ok(Box::new(reader));
     }
     // Inflated on a thread of its own while the caller parses (`inflate`).
     let decoder = flate2::bufread::MultiGzDecoder::new(reader);
-    Ok((Box::new(inflate::ThreadedReader::new(decoder)?), None))
+    Ok(Box::new(inflate::ThreadedReader::new(decoder)?))
+}
+
+/// Reads a mesh in `format` from a stream of unknown size (standard input, a pipe), inflating
+/// it first if it starts with the gzip magic bytes.
+///
+/// # Errors
+/// As the reader for `format`; [`ReadError::Io`] for a corrupt gzip stream.
+pub fn read_stream<R: BufRead + Send + 'static>(
+    reader: R,
+    format: Format,
+) -> Result<TriangleSoup, ReadError> {
+    read_sized(gunzip(reader, false)?, format, None)
 }
 
 /// Reads the mesh at `path`, choosing the format from the extension (see [`Format::from_path`])
@@ -136,11 +170,22 @@ fn open(path: &Path) -> Result<(Box<dyn BufRead>, Option<u64>), ReadError> {
 /// extension, [`ReadError::Io`] if it cannot be opened, [`ReadError::NotGzip`] for a `.gz`
 /// name without gzip data, or any error of the format's reader.
 pub fn read_path(path: &Path) -> Result<TriangleSoup, ReadError> {
+    read_path_as(path, None)
+}
+
+/// [`read_path`] in `format` when given (whatever the extension; `.gz` still decompresses),
+/// else in the format of the extension.
+///
+/// # Errors
+/// As [`read_path`].
+pub fn read_path_as(path: &Path, format: Option<Format>) -> Result<TriangleSoup, ReadError> {
     let inner = || {
-        let format = Format::from_path(path).ok_or_else(|| ReadError::UnsupportedFormat {
-            name: path
-                .file_name()
-                .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+        let format = format.or_else(|| Format::from_path(path)).ok_or_else(|| {
+            ReadError::UnsupportedFormat {
+                name: path
+                    .file_name()
+                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+            }
         })?;
         let (reader, size) = open(path)?;
         read_sized(reader, format, size)

@@ -122,8 +122,9 @@ fn read_header<R: BufRead>(r: &mut LineReader<R>) -> Result<(u64, u64), ReadErro
     let mut tokens = Tokens::new(text);
     let first = tokens.next().unwrap_or_default();
     let mut counts: Vec<Vec<u8>> = Vec::new();
-    if first.first().is_some_and(u8::is_ascii_digit) {
-        // No magic: the first line is the count line.
+    // No magic: the first line is the count line. A digit followed by letters is a magic
+    // with a dimension prefix (`4OFF`, `4nOFF`), not a count.
+    if first.iter().all(u8::is_ascii_digit) && !first.is_empty() {
         counts.push(first.to_vec());
     } else {
         check_magic(first, line)?;

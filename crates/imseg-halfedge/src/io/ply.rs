@@ -19,7 +19,7 @@
 use std::io::{self, BufRead, Read};
 
 use super::ReadError;
-use super::text::{LineReader, Tokens, capped_capacity, push_fan, show};
+use super::text::{LineReader, Tokens, capped_capacity, push_fan, read_bounded_line, show};
 use crate::TriangleSoup;
 
 /// Scalar property types of PLY, with both the old and the sized names.
@@ -715,7 +715,7 @@ impl<R: BufRead> AsciiTokens<R> {
             }
             self.buf.clear();
             self.pos = 0;
-            if self.reader.read_until(b'\n', &mut self.buf)? == 0 {
+            if read_bounded_line(&mut self.reader, &mut self.buf, self.line + 1)? == 0 {
                 return Ok(None);
             }
             self.line += 1;

@@ -29,16 +29,7 @@ pub fn read_seg<R: BufRead>(reader: R) -> Result<Vec<u32>, ReadError> {
                 message: "blank line between labels".into(),
             });
         }
-        let label = std::str::from_utf8(token)
-            .ok()
-            .and_then(|s| s.parse::<u32>().ok())
-            .ok_or_else(|| ReadError::Syntax {
-                line,
-                message: format!(
-                    "expected a non-negative integer label, found {:?}",
-                    show(token)
-                ),
-            })?;
+        let label = parse_label(token, line)?;
         if let Some(extra) = tokens.next() {
             return Err(ReadError::Syntax {
                 line,
@@ -48,6 +39,31 @@ pub fn read_seg<R: BufRead>(reader: R) -> Result<Vec<u32>, ReadError> {
         labels.push(label);
     }
     Ok(labels)
+}
+
+/// A label token: digits (an optional `+`) within `u32`.
+fn parse_label(token: &[u8], line: usize) -> Result<u32, ReadError> {
+    let digits = token.strip_prefix(b"+").unwrap_or(token);
+    if digits.is_empty() || !digits.iter().all(u8::is_ascii_digit) {
+        return Err(ReadError::Syntax {
+            line,
+            message: format!(
+                "expected a non-negative integer label, found {:?}",
+                show(token)
+            ),
+        });
+    }
+    std::str::from_utf8(digits)
+        .ok()
+        .and_then(|s| s.parse::<u32>().ok())
+        .ok_or_else(|| ReadError::Syntax {
+            line,
+            message: format!(
+                "label {} out of range (labels go up to {})",
+                show(token),
+                u32::MAX
+            ),
+        })
 }
 
 /// Writes one label per line.
@@ -75,5 +91,8 @@ mod tests {
         assert!(matches!(e, ReadError::Syntax { line: 2, .. }));
         let e = read_seg("0\n-1\n".as_bytes()).unwrap_err();
         assert!(matches!(e, ReadError::Syntax { line: 2, .. }));
+        let e = read_seg("0\n4294967296\n".as_bytes()).unwrap_err();
+        assert!(e.to_string().contains("out of range"), "{e}");
+        assert_eq!(read_seg("4294967295\n".as_bytes()).unwrap(), vec![u32::MAX]);
     }
 }

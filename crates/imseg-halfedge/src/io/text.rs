@@ -2,6 +2,9 @@
 //!
 //! Lines are handled as bytes so that stray non-UTF-8 text in ignored lines (material names,
 //! comments) does not fail a file; only tokens that are parsed as numbers must be ASCII.
+//! A UTF-8 byte-order mark at the very start of the data is skipped (it counts as consumed
+//! bytes, not as text), and no line may be longer than [`MAX_LINE_BYTES`]: a longer one is
+//! [`ReadError::LineTooLong`] with its number, found after buffering at most that many bytes.
 
 use std::io::BufRead;
 
@@ -10,6 +13,89 @@ use super::ReadError;
 /// Largest preallocation (elements) made from a header count alone when the input size is
 /// unknown; vectors grow geometrically beyond it, so a lying header costs nothing up front.
 pub(crate) const BLIND_CAPACITY: usize = 1 << 16;
+
+/// Longest line (bytes, without its newline) a text reader accepts: 1 MiB. The longest lines of
+/// real files are polygons with many corners (a 100,000-corner OBJ face is about 700 KB).
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// The UTF-8 byte-order mark some editors write at the start of a text file.
+const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// Appends the next line of `reader` (with its `\n`, if any) to `buf`, reading at most
+/// `MAX_LINE_BYTES + 1` bytes before the newline; returns the bytes consumed (0 at the end).
+/// `line` is the number the line will have, for the error.
+///
+/// # Errors
+/// [`ReadError::LineTooLong`] once the line exceeds [`MAX_LINE_BYTES`]; [`ReadError::Io`].
+pub(crate) fn read_bounded_line<R: BufRead>(
+    reader: &mut R,
+    buf: &mut Vec<u8>,
+    line: usize,
+) -> Result<usize, ReadError> {
+    let start = buf.len();
+    let mut consumed = 0usize;
+    loop {
+        let chunk = match reader.fill_buf() {
+            Ok(c) => c,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e.into()),
+        };
+        if chunk.is_empty() {
+            return Ok(consumed);
+        }
+        let (take, done) = match chunk.iter().position(|&b| b == b'\n') {
+            Some(i) => (i + 1, true),
+            None => (chunk.len(), false),
+        };
+        let content = buf.len() - start + take - usize::from(done);
+        if content > MAX_LINE_BYTES {
+            return Err(ReadError::LineTooLong {
+                line,
+                max: MAX_LINE_BYTES,
+            });
+        }
+        buf.extend_from_slice(&chunk[..take]);
+        reader.consume(take);
+        consumed += take;
+        if done {
+            return Ok(consumed);
+        }
+    }
+}
+
+/// Skips a UTF-8 byte-order mark at the current position of `reader`; returns the bytes
+/// skipped (0 or 3).
+pub(crate) fn skip_bom<R: BufRead>(reader: &mut R) -> Result<usize, ReadError> {
+    let mut seen = 0;
+    // The mark may straddle two buffer fills; compare byte by byte.
+    while seen < BOM.len() {
+        let chunk = reader.fill_buf()?;
+        if chunk.is_empty() {
+            break;
+        }
+        let n = (BOM.len() - seen).min(chunk.len());
+        if chunk[..n] != BOM[seen..seen + n] {
+            if seen > 0 {
+                // A partial mark followed by other bytes: not a mark. Its bytes are gone from
+                // the reader, so say so instead of silently dropping them.
+                return Err(ReadError::Syntax {
+                    line: 1,
+                    message: "the data starts with an incomplete UTF-8 byte-order mark".into(),
+                });
+            }
+            return Ok(0);
+        }
+        reader.consume(n);
+        seen += n;
+    }
+    if seen > 0 && seen < BOM.len() {
+        return Err(ReadError::Syntax {
+            line: 1,
+            message: "the data starts with an incomplete UTF-8 byte-order mark".into(),
+        });
+    }
+    Ok(seen)
+}
 
 /// Capacity to reserve for `count` records of at least `min_bytes` each, given the number of
 /// bytes that may remain (if known). Never more than the remaining bytes could hold.
@@ -28,6 +114,8 @@ pub(crate) struct LineReader<R> {
     buf: Vec<u8>,
     line: usize,
     consumed: u64,
+    /// Whether the start of the data was checked for a byte-order mark.
+    started: bool,
 }
 
 impl<R: BufRead> LineReader<R> {
@@ -37,6 +125,7 @@ impl<R: BufRead> LineReader<R> {
             buf: Vec::new(),
             line: 0,
             consumed: 0,
+            started: false,
         }
     }
 
@@ -51,10 +140,17 @@ impl<R: BufRead> LineReader<R> {
     }
 
     /// The next raw line without its `\n` / `\r\n` and its 1-based number, or `None` at the
-    /// end of the data.
+    /// end of the data. A byte-order mark before the first line is skipped.
+    ///
+    /// # Errors
+    /// [`ReadError::LineTooLong`] for a line beyond [`MAX_LINE_BYTES`], [`ReadError::Io`].
     pub(crate) fn next_line(&mut self) -> Result<Option<(usize, &[u8])>, ReadError> {
+        if !self.started {
+            self.started = true;
+            self.consumed += skip_bom(&mut self.reader)? as u64;
+        }
         self.buf.clear();
-        let n = self.reader.read_until(b'\n', &mut self.buf)?;
+        let n = read_bounded_line(&mut self.reader, &mut self.buf, self.line + 1)?;
         if n == 0 {
             return Ok(None);
         }
