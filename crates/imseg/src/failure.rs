@@ -9,6 +9,9 @@ pub enum Failure {
     Input(anyhow::Error),
     /// Anything else (a solver that did not converge, a full disk). Exit code 1.
     Runtime(anyhow::Error),
+    /// Standard output was closed by its reader (`imseg info m.off | head -1`): the process
+    /// ends quietly with exit code 0, as the reader asked for no more.
+    StdoutClosed,
 }
 
 /// Command result.

@@ -13,6 +13,7 @@ mod plot;
 mod progress;
 mod render;
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -21,14 +22,19 @@ use crate::failure::Failure;
 
 fn main() -> ExitCode {
     let cli = cli::Cli::parse();
+    // Never `eprintln!`: it panics when stderr cannot be written (`2>/dev/full`); the exit code
+    // still tells what happened then.
+    let report = |text: String| {
+        let _ = writeln!(std::io::stderr().lock(), "{text}");
+    };
     match commands::run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) | Err(Failure::StdoutClosed) => ExitCode::SUCCESS,
         Err(Failure::Input(e)) => {
-            eprintln!("imseg: error: {e:#}");
+            report(format!("imseg: error: {e:#}"));
             ExitCode::from(2)
         }
         Err(Failure::Runtime(e)) => {
-            eprintln!("imseg: failed: {e:#}");
+            report(format!("imseg: failed: {e:#}"));
             ExitCode::from(1)
         }
     }

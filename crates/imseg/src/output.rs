@@ -1,14 +1,39 @@
-//! Output files: never over the input, always through a temporary file and a rename.
+//! Output files: never over an input, never two outputs on one file, never a folder, and all
+//! of a command's outputs or none.
+//!
+//! A command checks every output path before any work ([`Guard::check`]), then [`Guard::write`]s
+//! each output: the data goes to a temporary file next to the (symlink-resolved) destination, or
+//! is held in memory for a destination that exists and is not a regular file (a device, a
+//! FIFO), which is written through and never replaced. Nothing is in place until
+//! [`Guard::commit`]: it writes the through-destinations first, then renames the temporary
+//! files. When any output fails, the temporary files of all of them are removed (also when the
+//! guard is dropped without a commit), so a command that fails leaves none of its outputs.
 
-use std::io::Write;
+use std::cell::RefCell;
+use std::io::{ErrorKind, Write};
 use std::path::{Path, PathBuf};
+
+use imseg_halfedge::io::{Staged, WriteError};
 
 use crate::failure::{CmdResult, Failure, input};
 
-/// Paths that must not be overwritten (the inputs of the current command).
+/// An output path claimed by this command.
+#[derive(Debug)]
+struct Claim {
+    /// Canonical form, for comparing spellings.
+    canonical: PathBuf,
+    /// As given, for messages.
+    shown: PathBuf,
+    /// Whether it was written already.
+    written: bool,
+}
+
+/// The inputs of the current command (never overwritten) and its outputs.
 #[derive(Debug, Default)]
 pub struct Guard {
     inputs: Vec<PathBuf>,
+    claims: RefCell<Vec<Claim>>,
+    staged: RefCell<Vec<Staged>>,
 }
 
 impl Guard {
@@ -16,15 +41,38 @@ impl Guard {
     pub fn new(inputs: &[&Path]) -> Self {
         Self {
             inputs: inputs.iter().map(|p| canonical(p)).collect(),
+            ..Self::default()
         }
     }
 
-    /// Checks an output path before any work is done: not an input, and its folder exists.
+    /// Checks an output path before any work is done: not an input, not a folder, its folder
+    /// exists, and no other output of this command names the same file (in any spelling).
     pub fn check(&self, out: &Path) -> CmdResult<()> {
+        let c = self.check_target(out)?;
+        let mut claims = self.claims.borrow_mut();
+        if let Some(other) = claims.iter().find(|k| k.canonical == c) {
+            return Err(same_file(out, &other.shown));
+        }
+        claims.push(Claim {
+            canonical: c,
+            shown: out.to_path_buf(),
+            written: false,
+        });
+        Ok(())
+    }
+
+    /// The canonical path of `out` if it may be written.
+    fn check_target(&self, out: &Path) -> CmdResult<PathBuf> {
         let c = canonical(out);
         if self.inputs.contains(&c) {
             return Err(input(format!(
                 "refusing to write {}: it is an input of this command",
+                out.display()
+            )));
+        }
+        if out.is_dir() {
+            return Err(input(format!(
+                "cannot write {}: it is a folder",
                 out.display()
             )));
         }
@@ -39,19 +87,84 @@ impl Guard {
                 parent.display()
             )));
         }
-        Ok(())
+        Ok(c)
     }
 
-    /// Writes `out` atomically (temporary file in the same folder, then rename).
+    /// Writes `out` (checked as by [`Guard::check`]) to its temporary file; it appears with
+    /// [`Guard::commit`].
     pub fn write(
         &self,
         out: &Path,
         write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
     ) -> CmdResult<()> {
-        self.check(out)?;
-        imseg_halfedge::io::write_atomically(out, write).map_err(|e| {
-            Failure::Input(anyhow::Error::new(e).context(format!("cannot write {}", out.display())))
-        })
+        let c = self.check_target(out)?;
+        {
+            let mut claims = self.claims.borrow_mut();
+            match claims.iter_mut().find(|k| k.canonical == c) {
+                Some(k) if k.written => return Err(same_file(out, &k.shown)),
+                Some(k) => k.written = true,
+                None => claims.push(Claim {
+                    canonical: c,
+                    shown: out.to_path_buf(),
+                    written: true,
+                }),
+            }
+        }
+        let staged = imseg_halfedge::io::stage(out, write).map_err(write_failure)?;
+        self.staged.borrow_mut().push(staged);
+        Ok(())
+    }
+
+    /// Puts every output written so far in place: destinations that are not regular files
+    /// first (written through; they cannot be taken back), then the renames. On the first
+    /// failure the remaining temporary files are removed.
+    pub fn commit(&self) -> CmdResult<()> {
+        let mut staged = std::mem::take(&mut *self.staged.borrow_mut());
+        staged.sort_by_key(|s| !s.writes_through());
+        // Dropping what is left of the iterator on an error removes those temporaries.
+        for s in staged {
+            s.commit().map_err(write_failure)?;
+        }
+        Ok(())
+    }
+}
+
+/// Two outputs of one command naming one file.
+fn same_file(out: &Path, other: &Path) -> Failure {
+    if out == other {
+        input(format!(
+            "refusing to write {}: two outputs of this command name it",
+            out.display()
+        ))
+    } else {
+        input(format!(
+            "refusing to write {}: it is the same file as {}, another output of this command",
+            out.display(),
+            other.display()
+        ))
+    }
+}
+
+/// A write failure: the path's fault (cannot be created there) is an input error, anything
+/// else (a full disk or device, an I/O error) a runtime failure. The message already names the
+/// path once.
+fn write_failure(e: WriteError) -> Failure {
+    let user = match &e {
+        WriteError::Io { error, .. } => matches!(
+            error.kind(),
+            ErrorKind::NotFound
+                | ErrorKind::PermissionDenied
+                | ErrorKind::IsADirectory
+                | ErrorKind::NotADirectory
+                | ErrorKind::InvalidInput
+                | ErrorKind::ReadOnlyFilesystem
+        ),
+        _ => true,
+    };
+    if user {
+        Failure::Input(e.into())
+    } else {
+        Failure::Runtime(e.into())
     }
 }
 

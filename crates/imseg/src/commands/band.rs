@@ -129,6 +129,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
         let svg = plot(&levels, &deviations, &crate::plot::file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
     }
+    guard.commit()?;
     let report = json!({
         "file": args.mesh.display().to_string(),
         "vertices": n,
@@ -148,7 +149,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
         })).collect::<Vec<_>>(),
     });
     if args.json {
-        print_json(&report);
+        print_json(&report)?;
     } else {
         let mut out = String::new();
         let _ = writeln!(
@@ -177,7 +178,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
             out,
             "(counts are leading nonzero eigenvalues, from index 1, within the tolerance)"
         );
-        print_text(&out);
+        print_text(&out)?;
     }
     Ok(())
 }

@@ -53,7 +53,7 @@ use serde_json::json;
 use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs};
 use crate::commands::eval::{METRIC_TITLES, cell, count_segments, metrics_json};
 use crate::commands::options::band_config;
-use crate::commands::{pipeline_failure, print_json, print_text};
+use crate::commands::{note, pipeline_failure, print_json, print_text};
 use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::{Loaded, load};
 use crate::output::Guard;
@@ -331,6 +331,7 @@ struct Outcome {
 fn message(f: &Failure) -> String {
     match f {
         Failure::Input(e) | Failure::Runtime(e) => format!("{e:#}"),
+        Failure::StdoutClosed => "standard output was closed".into(),
     }
 }
 
@@ -510,10 +511,11 @@ fn write_outputs(
         write_seg(w, labels)
     })?;
     let text = serde_json::to_string_pretty(report).runtime_err("cannot encode the report")?;
-    // Written last: its presence marks the model as done.
+    // Renamed last: its presence marks the model as done.
     guard.write(&ctx.out.join(format!("{}.json", model.name)), |w| {
         w.write_all(text.as_bytes())
-    })
+    })?;
+    guard.commit()
 }
 
 /// The summary line stored in a finished model's `.json` and the settings it was made with,
@@ -607,7 +609,7 @@ fn log(bar: &ProgressBar, done: usize, total: usize, line: &SummaryLine) {
             line.seconds
         ),
     };
-    bar.suspend(|| eprintln!("imseg: [{done}/{total}] {text}"));
+    bar.suspend(|| note(&format!("imseg: [{done}/{total}] {text}")));
 }
 
 /// Runs `imseg batch`.
@@ -683,10 +685,10 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     }
     if skipped > 0 {
         bar.suspend(|| {
-            eprintln!(
+            note(&format!(
                 "imseg: {skipped} of {total} models already done in {}, skipped",
                 args.out.display()
-            );
+            ));
         });
     }
 
@@ -737,7 +739,7 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     for (i, e) in &failures {
         let _ = writeln!(text, "  {}: {e}", todo[*i].name);
     }
-    print_text(&text);
+    print_text(&text)?;
     if failures.is_empty() {
         Ok(())
     } else {
@@ -901,7 +903,7 @@ pub fn report(args: &BatchReportArgs) -> CmdResult {
                 "rand_index_error": l.metrics.as_ref().map(|m| m.rand_index_error),
                 "error": l.error,
             })).collect::<Vec<_>>(),
-        }));
+        }))?;
         return Ok(());
     }
     let mut rows: Vec<(String, &Group)> = groups.values().map(|(n, g)| (n.clone(), g)).collect();
@@ -949,7 +951,7 @@ pub fn report(args: &BatchReportArgs) -> CmdResult {
             l.error.as_deref().unwrap_or_default()
         );
     }
-    print_text(&out);
+    print_text(&out)?;
     Ok(())
 }
 

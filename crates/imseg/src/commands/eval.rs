@@ -59,9 +59,9 @@ pub fn run(args: &EvalArgs) -> CmdResult {
                 v
             }).collect::<Vec<_>>(),
             "mean": metrics_json(&mean),
-        }));
+        }))?;
     } else {
-        print_text(&human(args, &mesh, count_segments(&pred), &rows, &mean));
+        print_text(&human(args, &mesh, count_segments(&pred), &rows, &mean))?;
     }
     Ok(())
 }

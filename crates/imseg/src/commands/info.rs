@@ -16,9 +16,9 @@ pub fn run(args: &InfoArgs) -> CmdResult {
     let mesh = build(&loaded)?;
     let summary = summarize(&loaded, &mesh);
     if args.json {
-        print_json(&summary);
+        print_json(&summary)?;
     } else {
-        print_text(&human(&summary));
+        print_text(&human(&summary))?;
     }
     Ok(())
 }

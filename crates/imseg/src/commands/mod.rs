@@ -9,6 +9,7 @@ mod render;
 mod segment;
 mod spectrum;
 
+use std::io::Write as _;
 use std::path::Path;
 
 use imseg_segment::PipelineError;
@@ -42,13 +43,26 @@ pub fn pipeline_failure(e: PipelineError, mesh: &Path) -> Failure {
 }
 
 /// Prints a JSON value as one line on stdout.
-#[allow(clippy::print_stdout)]
-pub fn print_json(value: &serde_json::Value) {
-    println!("{value}");
+pub fn print_json(value: &serde_json::Value) -> CmdResult {
+    print_text(&format!("{value}\n"))
 }
 
-/// Prints human report text on stdout.
-#[allow(clippy::print_stdout)]
-pub fn print_text(text: &str) {
-    print!("{text}");
+/// Prints human report text on stdout. A closed pipe is [`Failure::StdoutClosed`] (a quiet
+/// exit 0); any other write error (a full device) is a runtime failure (exit 1).
+pub fn print_text(text: &str) -> CmdResult {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure::StdoutClosed),
+        Err(e) => Err(Failure::Runtime(
+            anyhow::Error::new(e).context("cannot write to standard output"),
+        )),
+    }
+}
+
+/// Writes a note on stderr. Errors are ignored: stderr is where errors would be reported, and
+/// a note is not worth failing a command for.
+pub fn note(text: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{text}");
 }

@@ -38,7 +38,8 @@ pub fn run(args: &RenderArgs) -> CmdResult {
         }
         None => vec![0; loaded.input.n_faces()],
     };
-    write_picture(&guard, &args.output, &loaded.input, &labels, &args.picture)
+    write_picture(&guard, &args.output, &loaded.input, &labels, &args.picture)?;
+    guard.commit()
 }
 
 /// Checks the picture options before any work is done.

@@ -12,7 +12,7 @@ use serde_json::json;
 use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
 use crate::commands::options::band_config;
 use crate::commands::render::{check_picture, write_picture};
-use crate::commands::{pipeline_failure, print_json, print_text};
+use crate::commands::{note, pipeline_failure, print_json, print_text};
 use crate::failure::{Classify, CmdResult, input};
 use crate::load::{Loaded, load};
 use crate::output::Guard;
@@ -97,14 +97,15 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         let text = serde_json::to_string_pretty(&report).runtime_err("cannot encode the report")?;
         guard.write(p, |w| w.write_all(text.as_bytes()))?;
     }
+    guard.commit()?;
     if args.json {
-        print_json(&report);
+        print_json(&report)?;
     } else {
-        print_text(&human(&result, &loaded));
+        print_text(&human(&result, &loaded))?;
     }
     if default_run {
         if let Some(dir) = &outputs.out_dir {
-            eprintln!("imseg: wrote {}", dir.display());
+            note(&format!("imseg: wrote {}", dir.display()));
         }
     }
     Ok(())

@@ -46,10 +46,11 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
         let svg = plot(&band, &report, &crate::plot::file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
     }
+    guard.commit()?;
     if args.json {
-        print_json(&report);
+        print_json(&report)?;
     } else {
-        print_text(&human(&report));
+        print_text(&human(&report))?;
     }
     Ok(())
 }
