@@ -143,11 +143,29 @@ pub struct RenderArgs {
     pub output: PathBuf,
     #[command(flatten)]
     pub picture: PictureArgs,
+    /// Read the mesh in this format whatever its name says; needed when the mesh is `-`.
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
+}
+
+/// A mesh file format, for `--format`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum FormatArg {
+    /// Wavefront OBJ.
+    Obj,
+    /// Geomview OFF.
+    Off,
+    /// Stanford PLY (ASCII or binary).
+    Ply,
 }
 
 /// How the input is read and cleaned.
 #[derive(Debug, Args, Clone, Default)]
 pub struct CleanArgs {
+    /// Read the mesh in this format whatever its name says; needed when the mesh is `-`
+    /// (standard input, gzip-compressed or not).
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
     /// Weld vertices with exactly equal coordinates before building the mesh.
     #[arg(long)]
     pub weld: bool,

@@ -3,9 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
+use imseg_halfedge::io::Format;
 use imseg_halfedge::{CleanConfig, CleanReport, HalfedgeMesh, NonManifoldPolicy, TriangleSoup};
 
-use crate::cli::CleanArgs;
+use crate::cli::{CleanArgs, FormatArg};
 use crate::failure::{Classify, CmdResult, Failure, input};
 
 /// A mesh ready for the pipeline: the clean soup and what cleaning did (including the maps back
@@ -19,6 +20,8 @@ pub struct Loaded {
     pub input_vertices: usize,
     /// Face count as read (after triangulation of polygons).
     pub input_faces: usize,
+    /// Face count in the file (polygons counted once, before triangulation).
+    pub file_faces: usize,
     /// The triangles as read, for carrying per-face results back to the file's numbering.
     pub input: TriangleSoup,
     /// Clean positions and triangles.
@@ -42,8 +45,26 @@ pub fn clean_config(args: &CleanArgs) -> CleanConfig {
 /// Reads and cleans `path`. Every failure is an input error naming the file.
 pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
     let shown = path.display();
-    // Reader errors already start with the path.
-    let soup = imseg_halfedge::io::read_path(path).map_err(|e| Failure::Input(e.into()))?;
+    let format = args.format.map(|f| match f {
+        FormatArg::Obj => Format::Obj,
+        FormatArg::Off => Format::Off,
+        FormatArg::Ply => Format::Ply,
+    });
+    let file = if path == Path::new("-") {
+        let Some(format) = format else {
+            return Err(input(
+                "reading the mesh from standard input (`-`) needs --format obj, off or ply",
+            ));
+        };
+        let stdin = std::io::BufReader::with_capacity(1 << 16, std::io::stdin());
+        imseg_halfedge::io::read_stream(stdin, format)
+            .map_err(|e| Failure::Input(e.in_file(Path::new("<standard input>")).into()))?
+    } else {
+        // Reader errors already start with the path.
+        imseg_halfedge::io::read_path_as(path, format).map_err(|e| Failure::Input(e.into()))?
+    };
+    let file_faces = file.faces;
+    let soup = file.soup;
     if soup.n_faces() == 0 {
         return Err(input(format!("{shown}: the file holds no faces")));
     }
@@ -54,6 +75,7 @@ pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
         path: path.to_path_buf(),
         input_vertices,
         input_faces,
+        file_faces,
         input: soup,
         soup: cleaned.soup,
         report: cleaned.report,

@@ -25,7 +25,10 @@
 //!
 //! Views are rendered in parallel, and the bands of a view in parallel too. Memory in flight is
 //! about 8 bytes per sample (depth and face id) for each view being rendered, e.g. 32 MiB per
-//! 1024² view at 2×2 supersampling. Measured with `crates/imseg/benches/render.rs`: a
+//! 1024² view at 2×2 supersampling. The total over all views is bounded: width × height ×
+//! views × supersample² ≤ [`MAX_SAMPLES`] (2²⁶ = 67,108,864 samples, about 0.6 GB at most in
+//! buffers, e.g. one 4096² view or three 2364² views at 2×2); the command line refuses larger
+//! pictures before allocating anything. Measured with `crates/imseg/benches/render.rs`: a
 //! 1M-triangle sphere at the defaults (three 1024² views, 2×2 supersampling, boundary lines)
 //! costs about 0.45 s of CPU time, i.e. roughly 0.25 s on two idle cores; without
 //! supersampling about 0.25 s of CPU.
@@ -260,6 +263,8 @@ const ELEVATION_DEG: f64 = 20.0;
 /// the two differ; surfaces closer than this in front of a hidden line let it show through.
 const LINE_DEPTH_BIAS: f32 = 2.0;
 const MAX_SIDE: u32 = 8192;
+/// Most samples (pixels × supersample²) of one picture over all its views.
+pub const MAX_SAMPLES: u64 = 1 << 26;
 const MAX_VIEWS: u32 = 64;
 
 const KELLY: [[u8; 3]; 20] = [
@@ -302,6 +307,18 @@ fn check_options(o: &RenderOptions) {
         "render: supersample {} outside 1..=4",
         o.supersample
     );
+    assert!(
+        samples(o) <= MAX_SAMPLES,
+        "render: {} samples, more than {MAX_SAMPLES}",
+        samples(o)
+    );
+}
+
+/// Samples of all views of a picture: width × height × views × supersample².
+#[must_use]
+pub fn samples(o: &RenderOptions) -> u64 {
+    let ss = u64::from(o.supersample);
+    u64::from(o.width) * u64::from(o.height) * u64::from(o.views) * ss * ss
 }
 
 fn palette_color(i: usize) -> [u8; 3] {

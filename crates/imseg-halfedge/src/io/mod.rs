@@ -98,19 +98,32 @@ fn is_gz(path: &Path) -> bool {
 /// # Errors
 /// As the reader for `format`.
 pub fn read<R: BufRead>(reader: R, format: Format) -> Result<TriangleSoup, ReadError> {
-    read_sized(reader, format, None)
+    read_sized(reader, format, None).map(|r| r.soup)
+}
+
+/// A mesh as read, with the number of faces the file holds (polygons count once, before their
+/// fan triangulation into [`TriangleSoup::triangles`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct MeshFile {
+    /// Positions and triangles.
+    pub soup: TriangleSoup,
+    /// Faces in the file: `f` statements (OBJ), the face count (OFF), face records plus strip
+    /// triangles (PLY).
+    pub faces: usize,
 }
 
 fn read_sized<R: BufRead>(
     reader: R,
     format: Format,
     size: Option<u64>,
-) -> Result<TriangleSoup, ReadError> {
-    match format {
-        Format::Obj => read_obj(reader),
+) -> Result<MeshFile, ReadError> {
+    let (soup, faces) = match format {
+        Format::Obj => obj::read_obj_counted(reader),
         Format::Off => off::read_off_sized(reader, size),
         Format::Ply => ply::read_ply_sized(reader, size),
-    }
+    }?;
+    Ok(MeshFile { soup, faces })
 }
 
 /// Opens `path` for reading, decompressing it if the name ends in `.gz`; returns the reader
@@ -158,7 +171,7 @@ fn gunzip<R: BufRead + Send + 'static>(
 pub fn read_stream<R: BufRead + Send + 'static>(
     reader: R,
     format: Format,
-) -> Result<TriangleSoup, ReadError> {
+) -> Result<MeshFile, ReadError> {
     read_sized(gunzip(reader, false)?, format, None)
 }
 
@@ -170,15 +183,15 @@ pub fn read_stream<R: BufRead + Send + 'static>(
 /// extension, [`ReadError::Io`] if it cannot be opened, [`ReadError::NotGzip`] for a `.gz`
 /// name without gzip data, or any error of the format's reader.
 pub fn read_path(path: &Path) -> Result<TriangleSoup, ReadError> {
-    read_path_as(path, None)
+    read_path_as(path, None).map(|r| r.soup)
 }
 
 /// [`read_path`] in `format` when given (whatever the extension; `.gz` still decompresses),
-/// else in the format of the extension.
+/// else in the format of the extension; with the file's face count.
 ///
 /// # Errors
 /// As [`read_path`].
-pub fn read_path_as(path: &Path, format: Option<Format>) -> Result<TriangleSoup, ReadError> {
+pub fn read_path_as(path: &Path, format: Option<Format>) -> Result<MeshFile, ReadError> {
     let inner = || {
         let format = format.or_else(|| Format::from_path(path)).ok_or_else(|| {
             ReadError::UnsupportedFormat {

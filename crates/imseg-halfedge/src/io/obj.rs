@@ -31,6 +31,11 @@ use crate::TriangleSoup;
 /// relative index before the first vertex, or an index past the last vertex of the file;
 /// `index` is the value as written, `face` counts `f` statements from 0).
 pub fn read_obj<R: BufRead>(reader: R) -> Result<TriangleSoup, ReadError> {
+    read_obj_counted(reader).map(|(soup, _)| soup)
+}
+
+/// [`read_obj`] with the number of `f` statements (faces before triangulation).
+pub(crate) fn read_obj_counted<R: BufRead>(reader: R) -> Result<(TriangleSoup, usize), ReadError> {
     let mut r = LineReader::new(reader);
     let mut positions: Vec<[f64; 3]> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
@@ -120,7 +125,7 @@ pub fn read_obj<R: BufRead>(reader: R) -> Result<TriangleSoup, ReadError> {
             });
         }
     }
-    Ok(TriangleSoup::new(positions, triangles))
+    Ok((TriangleSoup::new(positions, triangles), n_faces))
 }
 
 /// The position index of a face corner `v`, `v/vt`, `v//vn` or `v/vt/vn`, as written.

@@ -30,14 +30,15 @@ const MIN_FACE_BYTES: u64 = 8;
 /// [`ReadError::NonFinite`], [`ReadError::BadFace`] for faces with fewer than 3 vertices,
 /// [`ReadError::IndexOutOfRange`] and [`ReadError::CountTooLarge`] (counts beyond `u32`).
 pub fn read_off<R: BufRead>(reader: R) -> Result<TriangleSoup, ReadError> {
-    read_off_sized(reader, None)
+    read_off_sized(reader, None).map(|(soup, _)| soup)
 }
 
-/// [`read_off`] knowing that the input holds `size` bytes, so lying counts fail before reading.
+/// [`read_off`] knowing that the input holds `size` bytes, so lying counts fail before reading;
+/// with the number of faces before triangulation.
 pub(crate) fn read_off_sized<R: BufRead>(
     reader: R,
     size: Option<u64>,
-) -> Result<TriangleSoup, ReadError> {
+) -> Result<(TriangleSoup, usize), ReadError> {
     let mut r = LineReader::new(reader);
     let (n_vertices, n_faces) = read_header(&mut r)?;
     check_counts(
@@ -108,7 +109,7 @@ pub(crate) fn read_off_sized<R: BufRead>(
         }
         push_fan(&polygon, &mut triangles);
     }
-    Ok(TriangleSoup::new(positions, triangles))
+    Ok((TriangleSoup::new(positions, triangles), n_faces as usize))
 }
 
 /// Reads the magic (optional) and the count line; returns `(#V, #F)`.

@@ -200,14 +200,15 @@ struct Header {
 /// [`ReadError::IndexOutOfRange`], [`ReadError::NonFinite`], and
 /// [`ReadError::CountTooLarge`] for vertex or face counts beyond `u32`.
 pub fn read_ply<R: BufRead>(reader: R) -> Result<TriangleSoup, ReadError> {
-    read_ply_sized(reader, None)
+    read_ply_sized(reader, None).map(|(soup, _)| soup)
 }
 
-/// [`read_ply`] knowing that the input holds `size` bytes, so lying counts fail before reading.
+/// [`read_ply`] knowing that the input holds `size` bytes, so lying counts fail before reading;
+/// with the number of faces before triangulation (a strip counts its triangles).
 pub(crate) fn read_ply_sized<R: BufRead>(
     reader: R,
     size: Option<u64>,
-) -> Result<TriangleSoup, ReadError> {
+) -> Result<(TriangleSoup, usize), ReadError> {
     let mut lines = LineReader::new(reader);
     let header = read_header(&mut lines)?;
     let offset = lines.consumed();
@@ -433,6 +434,9 @@ struct Builder {
     positions: Vec<[f64; 3]>,
     triangles: Vec<[u32; 3]>,
     polygon: Vec<u32>,
+    /// Face records finished, and the triangles they gave (the rest came from strips).
+    faces: usize,
+    face_triangles: usize,
 }
 
 impl Builder {
@@ -448,6 +452,8 @@ impl Builder {
             positions: Vec::with_capacity(capped_capacity(header.n_vertices, 6, remaining)),
             triangles: Vec::with_capacity(capped_capacity(faces, 4, remaining)),
             polygon: Vec::new(),
+            faces: 0,
+            face_triangles: 0,
         }
     }
 
@@ -485,11 +491,14 @@ impl Builder {
             });
         }
         push_fan(&self.polygon, &mut self.triangles);
+        self.faces += 1;
+        self.face_triangles += self.polygon.len() - 2;
         Ok(())
     }
 
-    fn finish(self) -> TriangleSoup {
-        TriangleSoup::new(self.positions, self.triangles)
+    fn finish(self) -> (TriangleSoup, usize) {
+        let faces = self.faces + (self.triangles.len() - self.face_triangles);
+        (TriangleSoup::new(self.positions, self.triangles), faces)
     }
 }
 

@@ -52,8 +52,8 @@ use serde_json::json;
 
 use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs};
 use crate::commands::eval::{METRIC_TITLES, cell, count_segments, metrics_json};
-use crate::commands::options::band_config;
-use crate::commands::{note, pipeline_failure, print_json, print_text};
+use crate::commands::options::{band_config, check_proxy};
+use crate::commands::{mesh_failure, note, print_json, print_text};
 use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::{Loaded, load};
 use crate::output::Guard;
@@ -347,7 +347,10 @@ fn read_truths(model: &Model, loaded: &Loaded) -> CmdResult<Vec<Vec<u32>>> {
     model
         .truths
         .iter()
-        .map(|t| crate::commands::eval::read_labels(t, &model.path, &loaded.input))
+        .map(|t| {
+            let triangles = loaded.input.n_faces();
+            crate::commands::eval::read_labels(t, &model.path, triangles, loaded.file_faces)
+        })
         .collect()
 }
 
@@ -359,6 +362,7 @@ fn segment_model(
     line: &mut SummaryLine,
 ) -> CmdResult<(Vec<u32>, serde_json::Value)> {
     let loaded = load(&model.path, &CleanArgs::default())?;
+    check_proxy(&ctx.config.band, loaded.soup.n_vertices())?;
     line.vertices = Some(loaded.input_vertices);
     line.faces = Some(loaded.input_faces);
     let truths = read_truths(model, &loaded)?;
@@ -379,7 +383,7 @@ fn segment_model(
         }
     };
     let result = segment(&loaded.soup.positions, &loaded.soup.triangles, &config)
-        .map_err(|e| pipeline_failure(e, &model.path))?;
+        .map_err(|e| mesh_failure(e, &loaded))?;
     let level = &result.levels[0];
     let labels = input_face_labels(
         &loaded.input.triangles,

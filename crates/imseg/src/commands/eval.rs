@@ -16,17 +16,19 @@ use serde_json::json;
 
 use crate::cli::EvalArgs;
 use crate::commands::{print_json, print_text};
-use crate::failure::{Classify, CmdResult, input};
+use crate::failure::{Classify, CmdResult, Failure, input};
 
 /// Runs `imseg eval`.
 pub fn run(args: &EvalArgs) -> CmdResult {
-    let mesh = imseg_halfedge::io::read_path(&args.mesh)
-        .input_err(format!("cannot read {}", args.mesh.display()))?;
-    let pred = read_labels(&args.pred, &args.mesh, &mesh)?;
+    // Reader errors already start with the path.
+    let file =
+        imseg_halfedge::io::read_path_as(&args.mesh, None).map_err(|e| Failure::Input(e.into()))?;
+    let mesh = &file.soup;
+    let pred = read_labels(&args.pred, &args.mesh, mesh.n_faces(), file.faces)?;
     let truths: Vec<Vec<u32>> = args
         .truths
         .iter()
-        .map(|t| read_labels(t, &args.mesh, &mesh))
+        .map(|t| read_labels(t, &args.mesh, mesh.n_faces(), file.faces))
         .collect::<CmdResult<_>>()?;
     let per_truth: Vec<Metrics> = truths
         .iter()
@@ -73,18 +75,33 @@ struct Row {
     metrics: Metrics,
 }
 
-/// Reads a `.seg` file and checks it has one label per face of `mesh` (an input error naming
+/// Reads a `.seg` file and checks it has one label per face of the mesh (an input error naming
 /// both files otherwise).
-pub fn read_labels(path: &Path, mesh_path: &Path, mesh: &TriangleSoup) -> CmdResult<Vec<u32>> {
-    let labels = imseg_halfedge::io::read_seg_path(path)
-        .input_err(format!("cannot read labels {}", path.display()))?;
-    if labels.len() != mesh.n_faces() {
+///
+/// `triangles` is the mesh's triangle count as read, `file_faces` its face count in the file
+/// (smaller when it has polygons); the message names both when they differ.
+pub fn read_labels(
+    path: &Path,
+    mesh_path: &Path,
+    triangles: usize,
+    file_faces: usize,
+) -> CmdResult<Vec<u32>> {
+    // Reader errors already start with the path.
+    let labels = imseg_halfedge::io::read_seg_path(path).map_err(|e| Failure::Input(e.into()))?;
+    if labels.len() != triangles {
+        let faces = if file_faces == triangles {
+            format!("{triangles} faces (one label per face of the file is needed)")
+        } else {
+            format!(
+                "{file_faces} faces in the file, {triangles} triangles once its polygons are \
+                 split (one label per triangle is needed)"
+            )
+        };
         return Err(input(format!(
-            "{}: {} labels, but {} has {} faces (one label per face of the file is needed)",
+            "{}: {} labels, but {} has {faces}",
             path.display(),
             labels.len(),
             mesh_path.display(),
-            mesh.n_faces()
         )));
     }
     Ok(labels)

@@ -16,6 +16,7 @@ use imseg_segment::PipelineError;
 
 use crate::cli::{Cli, Command};
 use crate::failure::{CmdResult, Failure};
+use crate::load::Loaded;
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> CmdResult {
@@ -40,6 +41,42 @@ pub fn pipeline_failure(e: PipelineError, mesh: &Path) -> Failure {
     } else {
         Failure::Runtime(e)
     }
+}
+
+/// [`pipeline_failure`] for a loaded mesh, with a hint to `--weld` when vertices that share a
+/// position were kept apart (a triangle soup whose faces do not connect).
+pub fn mesh_failure(e: PipelineError, loaded: &Loaded) -> Failure {
+    let failure = pipeline_failure(e, &loaded.path);
+    let shared = unwelded_vertices(&loaded.soup.positions);
+    if shared == 0 {
+        return failure;
+    }
+    let hint = format!(
+        "hint: {shared} of {} vertices share their position with another vertex, so the faces \
+         are not connected there; --weld joins them",
+        loaded.soup.n_vertices()
+    );
+    match failure {
+        Failure::Input(e) => Failure::Input(anyhow::anyhow!("{e:#}\n{hint}")),
+        Failure::Runtime(e) => Failure::Runtime(anyhow::anyhow!("{e:#}\n{hint}")),
+        other => other,
+    }
+}
+
+/// Vertices whose position (bit for bit) another vertex has too.
+fn unwelded_vertices(positions: &[[f64; 3]]) -> usize {
+    let mut keys: Vec<[u64; 3]> = positions.iter().map(|p| p.map(f64::to_bits)).collect();
+    keys.sort_unstable();
+    let mut shared = 0;
+    let mut i = 0;
+    while i < keys.len() {
+        let run = keys[i..].iter().take_while(|k| **k == keys[i]).count();
+        if run > 1 {
+            shared += run;
+        }
+        i += run;
+    }
+    shared
 }
 
 /// Prints a JSON value as one line on stdout.

@@ -34,19 +34,10 @@ pub fn operator(o: OperatorArg) -> Operator {
 }
 
 /// The band configuration of the shared band flags, checked: the band holds at least one
-/// eigenvalue and the proxy can hold the band (a proxy smaller than the band would silently
-/// shorten it).
+/// eigenvalue. Whether the proxy can hold the band depends on the mesh: [`check_proxy`].
 pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
     if b.band == 0 {
         return Err(input("--band must be at least 1"));
-    }
-    if b.proxy < b.band.max(4) {
-        return Err(input(format!(
-            "--proxy {} cannot hold a band of {} eigenvalues (use at least {})",
-            b.proxy,
-            b.band,
-            b.band.max(4)
-        )));
     }
     if !(b.proxy_tol.is_finite() && b.proxy_tol > 0.0 && b.proxy_tol < 1.0) {
         return Err(input(format!(
@@ -63,6 +54,20 @@ pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
     c.decimator = decimator(b.decimator);
     c.proxy_tol = b.proxy_tol;
     Ok(c)
+}
+
+/// Checks that the proxy can hold the band (a proxy smaller than the band would silently
+/// shorten it) when a mesh of `n_vertices` is actually solved on a proxy: not with `--full`,
+/// not for meshes at or below the proxy threshold.
+pub fn check_proxy(c: &BandConfig, n_vertices: usize) -> CmdResult {
+    let need = c.n_eigen.max(4);
+    if c.uses_proxy(n_vertices) && c.proxy_vertices < need {
+        return Err(input(format!(
+            "--proxy {} cannot hold a band of {} eigenvalues (use at least {})",
+            c.proxy_vertices, c.n_eigen, need
+        )));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -84,5 +89,19 @@ mod tests {
         let parsed = Band::try_parse_from(["imseg"]).expect("no flags parse");
         let config = band_config(&parsed.band).expect("the defaults are valid");
         assert_eq!(config, BandConfig::default());
+    }
+
+    #[test]
+    fn the_proxy_is_checked_only_when_it_is_used() {
+        let parsed = Band::try_parse_from(["imseg", "--band", "5000"]).expect("parses");
+        let config = band_config(&parsed.band).expect("valid without a mesh");
+        assert!(check_proxy(&config, 100).is_ok(), "below the threshold");
+        assert!(check_proxy(&config, 10_000).is_err(), "decimated to 2000");
+        let full = Band::try_parse_from(["imseg", "--band", "5000", "--full"]).expect("parses");
+        let config = band_config(&full.band).expect("valid");
+        assert!(
+            check_proxy(&config, 10_000).is_ok(),
+            "--full never decimates"
+        );
     }
 }

@@ -4,12 +4,15 @@ use std::path::Path;
 
 use imseg_halfedge::TriangleSoup;
 
-use crate::cli::{PictureArgs, RenderArgs, UpArg};
-use crate::failure::{CmdResult, Failure, input};
+use crate::cli::{CleanArgs, PictureArgs, RenderArgs, UpArg};
+use crate::commands::eval::read_labels;
+use crate::failure::{CmdResult, input};
 use crate::load::load;
 use crate::output::Guard;
 use crate::progress;
-use crate::render::{Image, RenderOptions, UpAxis, label_colors, render, write_png};
+use crate::render::{
+    Image, MAX_SAMPLES, RenderOptions, UpAxis, label_colors, render, samples, write_png,
+};
 
 /// Runs `imseg render`.
 pub fn run(args: &RenderArgs) -> CmdResult {
@@ -20,22 +23,13 @@ pub fn run(args: &RenderArgs) -> CmdResult {
     let guard = Guard::new(&inputs);
     guard.check(&args.output)?;
     check_picture(&args.picture)?;
-    let loaded = load(&args.mesh, &Default::default())?;
+    let clean = CleanArgs {
+        format: args.format,
+        ..CleanArgs::default()
+    };
+    let loaded = load(&args.mesh, &clean)?;
     let labels = match &args.seg {
-        Some(path) => {
-            let labels =
-                imseg_halfedge::io::read_seg_path(path).map_err(|e| Failure::Input(e.into()))?;
-            if labels.len() != loaded.input.n_faces() {
-                return Err(input(format!(
-                    "{} has {} labels but {} has {} faces",
-                    path.display(),
-                    labels.len(),
-                    args.mesh.display(),
-                    loaded.input.n_faces()
-                )));
-            }
-            labels
-        }
+        Some(path) => read_labels(path, &args.mesh, loaded.input.n_faces(), loaded.file_faces)?,
         None => vec![0; loaded.input.n_faces()],
     };
     write_picture(&guard, &args.output, &loaded.input, &labels, &args.picture)?;
@@ -53,18 +47,29 @@ pub fn check_picture(p: &PictureArgs) -> CmdResult {
             p.size
         )));
     }
+    // The framebuffer of all views is bounded before anything is allocated.
+    let o = options(p);
+    let need = samples(&o);
+    if need > MAX_SAMPLES {
+        let ss = u64::from(o.supersample);
+        let per_view = MAX_SAMPLES / (u64::from(p.views) * ss * ss);
+        let largest = (1..=u64::from(p.size))
+            .rev()
+            .find(|s| s * s <= per_view)
+            .unwrap_or(0);
+        return Err(input(format!(
+            "--size {} with --views {} needs {need} samples ({}² pixels × {} views × {ss}×{ss} \
+             supersampling), more than the {MAX_SAMPLES} a picture may have; use --size {largest} \
+             or fewer views",
+            p.size, p.views, p.size, p.views
+        )));
+    }
     Ok(())
 }
 
-/// Renders `soup` coloured by per-face `labels` and writes the PNG.
-pub fn write_picture(
-    guard: &Guard,
-    path: &Path,
-    soup: &TriangleSoup,
-    labels: &[u32],
-    p: &PictureArgs,
-) -> CmdResult {
-    let options = RenderOptions {
+/// The renderer's options for the picture flags.
+fn options(p: &PictureArgs) -> RenderOptions {
+    RenderOptions {
         width: p.size,
         height: p.size,
         views: p.views,
@@ -75,7 +80,18 @@ pub fn write_picture(
             UpArg::Z => UpAxis::Z,
         },
         ..RenderOptions::default()
-    };
+    }
+}
+
+/// Renders `soup` coloured by per-face `labels` and writes the PNG.
+pub fn write_picture(
+    guard: &Guard,
+    path: &Path,
+    soup: &TriangleSoup,
+    labels: &[u32],
+    p: &PictureArgs,
+) -> CmdResult {
+    let options = options(p);
     let image: Image = {
         let _stage = progress::stage(format!("rendering {} triangles", soup.n_faces()));
         let colours = label_colors(labels);

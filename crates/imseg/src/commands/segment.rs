@@ -10,9 +10,9 @@ use imseg_segment::{KChoice, Level, SegmentConfig, Segmentation, input_face_labe
 use serde_json::json;
 
 use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
-use crate::commands::options::band_config;
+use crate::commands::options::{band_config, check_proxy};
 use crate::commands::render::{check_picture, write_picture};
-use crate::commands::{note, pipeline_failure, print_json, print_text};
+use crate::commands::{mesh_failure, note, print_json, print_text};
 use crate::failure::{Classify, CmdResult, input};
 use crate::load::{Loaded, load};
 use crate::output::Guard;
@@ -44,6 +44,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     }
     let config = config(args)?;
     let loaded = load(&mesh_path, &args.clean)?;
+    check_proxy(&config.band, loaded.soup.n_vertices())?;
     let result = {
         let soup = &loaded.soup;
         let n = soup.n_vertices();
@@ -55,8 +56,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         } else {
             format!("segmenting {n} vertices")
         });
-        segment(&soup.positions, &soup.triangles, &config)
-            .map_err(|e| pipeline_failure(e, &mesh_path))?
+        segment(&soup.positions, &soup.triangles, &config).map_err(|e| mesh_failure(e, &loaded))?
     };
     let input_labels: Vec<Vec<u32>> = result
         .levels
@@ -92,7 +92,19 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     if let Some(p) = &outputs.png {
         write_picture(&guard, p, &loaded.input, &input_labels[0], &args.picture)?;
     }
-    let report = report(&result, &loaded, &input_labels);
+    let mut report = report(&result, &loaded, &input_labels);
+    // A tolerance below what f64 arithmetic reaches is not refused: the solve does its best,
+    // and both the report and stderr say that the tolerance was not met.
+    let worst = result.residuals.iter().copied().fold(0.0, f64::max);
+    let tolerance_met = worst <= args.tol;
+    report["tolerance_met"] = json!(tolerance_met);
+    if !tolerance_met {
+        note(&format!(
+            "imseg: warning: --tol {:e} was not reached: the largest residual of the \
+             eigenpairs is {worst:.1e} (f64 arithmetic rarely gets below about 1e-12)",
+            args.tol
+        ));
+    }
     if let Some(p) = &outputs.json_file {
         let text = serde_json::to_string_pretty(&report).runtime_err("cannot encode the report")?;
         guard.write(p, |w| w.write_all(text.as_bytes()))?;

@@ -7,8 +7,8 @@ use imseg_segment::{Band, compute_band};
 use serde_json::json;
 
 use crate::cli::SpectrumArgs;
-use crate::commands::options::{band_config, operator};
-use crate::commands::{pipeline_failure, print_json, print_text};
+use crate::commands::options::{band_config, check_proxy, operator};
+use crate::commands::{mesh_failure, print_json, print_text};
 use crate::failure::{CmdResult, input};
 use crate::load::load;
 use crate::output::Guard;
@@ -28,6 +28,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     let mut config = band_config(&args.band)?;
     config.operator = operator(args.operator);
     let n = loaded.soup.n_vertices();
+    check_proxy(&config, n)?;
     let message = if config.uses_proxy(n) {
         format!(
             "decimating {n} vertices to {} and solving the band",
@@ -39,7 +40,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     let band = {
         let _stage = progress::stage(message);
         compute_band(&loaded.soup.positions, &loaded.soup.triangles, &config)
-            .map_err(|e| pipeline_failure(e, &args.mesh))?
+            .map_err(|e| mesh_failure(e, &loaded))?
     };
     let report = report(&band, n, loaded.soup.n_faces(), args);
     if let Some(p) = &args.plot {
