@@ -8,6 +8,7 @@ mod cli;
 mod commands;
 mod failure;
 mod load;
+mod lock;
 mod output;
 mod plot;
 mod progress;

@@ -56,6 +56,7 @@ use crate::commands::options::{band_config, check_proxy};
 use crate::commands::{mesh_failure, note, print_json, print_text};
 use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::{Loaded, load};
+use crate::lock::{Lock, Refused};
 use crate::output::Guard;
 
 /// The summary file in every output folder.
@@ -554,11 +555,19 @@ struct Appender {
 
 impl Appender {
     fn open(path: PathBuf) -> CmdResult<Self> {
-        let file = OpenOptions::new()
+        let mut file = OpenOptions::new()
             .create(true)
             .append(true)
+            .read(true)
             .open(&path)
             .input_err(format!("cannot open {} for appending", path.display()))?;
+        // A run killed in the middle of a line leaves it without its newline; end it, so the
+        // next line starts on a line of its own (the torn one is skipped by resuming and
+        // reported as incomplete by batch-report, and its model's line is written again).
+        if ends_torn(&mut file).runtime_err(format!("cannot read {}", path.display()))? {
+            file.write_all(b"\n")
+                .runtime_err(format!("cannot append to {}", path.display()))?;
+        }
         Ok(Self {
             path,
             file: Mutex::new(file),
@@ -578,6 +587,60 @@ impl Appender {
             .and_then(|()| file.flush())
             .runtime_err(format!("cannot append to {}", self.path.display()))
     }
+}
+
+/// Whether `file` is not empty and does not end with a newline.
+fn ends_torn(file: &mut File) -> std::io::Result<bool> {
+    use std::io::{Read, Seek, SeekFrom};
+    let len = file.metadata()?.len();
+    if len == 0 {
+        return Ok(false);
+    }
+    file.seek(SeekFrom::Start(len - 1))?;
+    let mut last = [0u8];
+    file.read_exact(&mut last)?;
+    Ok(last[0] != b'\n')
+}
+
+/// The lock file of shard `i/n` in the output folder.
+fn shard_lock_path(out: &Path, shard: usize, shards: usize) -> PathBuf {
+    out.join(format!(".batch-shard-{shard}-of-{shards}.lock"))
+}
+
+/// Takes the lock of shard `i/n` on `out`: two processes never run the same shard into one
+/// folder (different shards may, as a cluster job array does).
+fn lock_shard(out: &Path, shard: usize, shards: usize) -> CmdResult<Lock> {
+    let path = shard_lock_path(out, shard, shards);
+    Lock::acquire(&path).map_err(|r| match r {
+        Refused::Held(pid) => input(format!(
+            "another imseg batch{} is running shard {shard}/{shards} into {} (lock file {}); \
+             wait for it to finish, or remove the lock file if that process is gone",
+            pid.map_or_else(String::new, |p| format!(" (pid {p})")),
+            out.display(),
+            path.display()
+        )),
+        Refused::Io(e) => Failure::Input(
+            anyhow::Error::new(e).context(format!("cannot create lock file {}", path.display())),
+        ),
+    })
+}
+
+/// Claims one model for this process (`OUT/.<name>.lock`), so that no two processes ever
+/// segment the same model, whatever shards they were given; `Err` says why it is skipped
+/// (another process has it, or it was finished since the folder was scanned).
+fn claim_model(ctx: &Context, model: &Model) -> Result<Lock, String> {
+    let path = ctx.out.join(format!(".{}.lock", model.name));
+    let lock = Lock::acquire(&path).map_err(|r| match r {
+        Refused::Held(pid) => format!(
+            "being segmented by another process{}, skipped",
+            pid.map_or_else(String::new, |p| format!(" (pid {p})"))
+        ),
+        Refused::Io(e) => format!("cannot create lock file {}: {e}", path.display()),
+    })?;
+    if finished_line(&ctx.out, model).is_some() {
+        return Err("finished by another process meanwhile, skipped".into());
+    }
+    Ok(lock)
 }
 
 /// The progress bar over the models of this shard (drawn only when stderr is a terminal).
@@ -638,6 +701,7 @@ pub fn run(args: &BatchArgs) -> CmdResult {
         .collect();
     std::fs::create_dir_all(&args.out)
         .input_err(format!("cannot create folder {}", args.out.display()))?;
+    let _shard_lock = lock_shard(&args.out, shard, shards)?;
     let mut config = SegmentConfig::default();
     config.band = band_config(&args.band)?;
     config.merge_islands = !args.paper;
@@ -698,11 +762,23 @@ pub fn run(args: &BatchArgs) -> CmdResult {
 
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(skipped);
+    // Models another process claimed or finished after the scan.
+    let elsewhere = AtomicUsize::new(0);
     let failures: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
     let work = || {
         loop {
             let i = next.fetch_add(1, Ordering::Relaxed);
             let Some(model) = todo.get(i) else { break };
+            let _claim = match claim_model(&ctx, model) {
+                Ok(lock) => lock,
+                Err(why) => {
+                    elsewhere.fetch_add(1, Ordering::Relaxed);
+                    let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    bar.suspend(|| note(&format!("imseg: [{done}/{total}] {}: {why}", model.name)));
+                    bar.inc(1);
+                    continue;
+                }
+            };
             bar.set_message(model.name.clone());
             let mut outcome = process(model, &ctx);
             if let Err(f) = appender.append(&outcome.line) {
@@ -732,11 +808,13 @@ pub fn run(args: &BatchArgs) -> CmdResult {
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
     failures.sort_by_key(|f| f.0);
-    let processed = todo.len();
+    let elsewhere = elsewhere.into_inner();
+    let processed = todo.len() - elsewhere;
     let mut text = format!(
-        "{total} models (shard {shard}/{shards} of {}): {} segmented, {skipped} skipped, {} failed; summary in {}\n",
+        "{total} models (shard {shard}/{shards} of {}): {} segmented, {} skipped, {} failed; summary in {}\n",
         all.len(),
         processed - failures.len(),
+        skipped + elsewhere,
         failures.len(),
         summary_path.display()
     );
@@ -840,8 +918,10 @@ impl Group {
     }
 }
 
-/// Reads the summary lines of one folder (or of a `.jsonl` file named directly).
-fn read_summary(dir: &Path) -> CmdResult<Vec<SummaryLine>> {
+/// Reads the summary lines of one folder (or of a `.jsonl` file named directly); with the
+/// places of incomplete records (lines cut short, as a killed run leaves them: JSON that ends
+/// early), which are reported, not fatal. Any other malformed line is an input error.
+fn read_summary(dir: &Path) -> CmdResult<(Vec<SummaryLine>, Vec<String>)> {
     let path = if dir.is_dir() {
         dir.join(SUMMARY)
     } else {
@@ -849,19 +929,26 @@ fn read_summary(dir: &Path) -> CmdResult<Vec<SummaryLine>> {
     };
     let file = File::open(&path).input_err(format!("cannot open {}", path.display()))?;
     let mut lines = Vec::new();
-    for (i, text) in BufReader::new(file).lines().enumerate() {
+    let mut incomplete = Vec::new();
+    for (i, text) in BufReader::new(file).split(b'\n').enumerate() {
         let text = text.input_err(format!("cannot read {}", path.display()))?;
+        let text = String::from_utf8_lossy(&text);
         if text.trim().is_empty() {
             continue;
         }
-        let line: SummaryLine = serde_json::from_str(&text).input_err(format!(
-            "{}: line {}: not a summary line",
-            path.display(),
-            i + 1
-        ))?;
-        lines.push(line);
+        match serde_json::from_str::<SummaryLine>(&text) {
+            Ok(line) => lines.push(line),
+            Err(e) if e.is_eof() => incomplete.push(format!("{}: line {}", path.display(), i + 1)),
+            Err(e) => {
+                return Err(e).input_err(format!(
+                    "{}: line {}: not a summary line",
+                    path.display(),
+                    i + 1
+                ));
+            }
+        }
     }
-    Ok(lines)
+    Ok((lines, incomplete))
 }
 
 /// The order of categories in the report: the benchmark's, then others by name, `other` last.
@@ -877,10 +964,13 @@ fn category_rank(name: &str) -> (usize, String) {
 pub fn report(args: &BatchReportArgs) -> CmdResult {
     // Last line wins per model, across folders in the order given.
     let mut merged: BTreeMap<String, SummaryLine> = BTreeMap::new();
+    let mut incomplete = Vec::new();
     for dir in &args.dirs {
-        for line in read_summary(dir)? {
+        let (read, torn) = read_summary(dir)?;
+        for line in read {
             merged.insert(line.model.clone(), line);
         }
+        incomplete.extend(torn);
     }
     let mut lines: Vec<SummaryLine> = merged.into_values().collect();
     lines.sort_by_cached_key(|l| natural_key(&l.model));
@@ -907,6 +997,7 @@ pub fn report(args: &BatchReportArgs) -> CmdResult {
                 "rand_index_error": l.metrics.as_ref().map(|m| m.rand_index_error),
                 "error": l.error,
             })).collect::<Vec<_>>(),
+            "incomplete_records": incomplete,
         }))?;
         return Ok(());
     }
@@ -953,6 +1044,12 @@ pub fn report(args: &BatchReportArgs) -> CmdResult {
             "failed: {}: {}",
             l.model,
             l.error.as_deref().unwrap_or_default()
+        );
+    }
+    for place in &incomplete {
+        let _ = writeln!(
+            out,
+            "incomplete record: {place} (cut short, as by a killed run; skipped)"
         );
     }
     print_text(&out)?;
