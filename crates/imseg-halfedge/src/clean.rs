@@ -356,7 +356,10 @@ fn drop_degenerate(
             hi[k] = hi[k].max(p[k]);
         }
     }
-    let diag2: f64 = (0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum();
+    // Both sides of the area test at unit scale (a power of two, exact), so that the test
+    // decides the same for a mesh at any scale: no underflow to zero near 1e-160, no overflow.
+    let s = crate::geometry::power_of_two_scale(&lo, &hi);
+    let diag2: f64 = (0..3).map(|k| ((hi[k] - lo[k]) * s).powi(2)).sum();
     let min_area = config.area_tolerance * if diag2.is_finite() { diag2 } else { 0.0 };
 
     let mut faces = Vec::with_capacity(soup.triangles.len());
@@ -369,7 +372,7 @@ fn drop_degenerate(
         }
         if config.drop_degenerate {
             let p = t.map(|v| soup.positions[v as usize]);
-            if crate::geometry::triangle_area(&p[0], &p[1], &p[2]) <= min_area {
+            if crate::geometry::triangle_area_scaled(&p[0], &p[1], &p[2], s) <= min_area {
                 report.zero_area_faces += 1;
                 continue;
             }

@@ -88,10 +88,73 @@ pub fn face_normals(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f64;
         .collect()
 }
 
-/// Total area of the triangles, summed in face order.
+/// Total area of the triangles, summed in face order. Computed at unit scale ([`unit_scale`],
+/// exact) and scaled back, so that it neither underflows nor overflows where the true value
+/// fits in `f64` (it is `+∞` only when the area itself exceeds `f64::MAX`).
 #[must_use]
 pub fn surface_area(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> f64 {
-    triangles.iter().map(|t| face_area(positions, t)).sum()
+    let (area, s) = surface_area_scaled(positions, triangles);
+    area / s / s
+}
+
+/// The surface area of the mesh scaled by `s = unit_scale(positions)`, and `s`: the area is
+/// `area / s²`, also when that exceeds the `f64` range.
+#[must_use]
+pub fn surface_area_scaled(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> (f64, f64) {
+    let s = unit_scale(positions);
+    let area = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = corners(positions, t);
+            triangle_area_scaled(&a, &b, &c, s)
+        })
+        .sum();
+    (area, s)
+}
+
+/// Area of the triangle `(a, b, c)` scaled by `s²`: its edge vectors are multiplied by `s`
+/// before the cross product, so for a power of two `s` the result is exactly `s²` times
+/// [`triangle_area`] wherever that neither underflows nor overflows.
+#[inline]
+#[must_use]
+pub fn triangle_area_scaled(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], s: f64) -> f64 {
+    let u = vector(a, b).map(|x| x * s);
+    let v = vector(a, c).map(|x| x * s);
+    0.5 * norm(&cross(&u, &v))
+}
+
+/// The power of two `s` that brings the box `lo..hi` to a diagonal in `[1, 2)`; `1` for an
+/// empty, flat-to-a-point or non-finite box. Multiplying by a power of two is exact in floating
+/// point, so scaled computations round exactly as unscaled ones would, without their
+/// underflow (coordinates near 1e-160) or overflow (near 1e154 and beyond). The exponent is
+/// clamped to ±1000 so that `s` itself is finite and normal.
+#[must_use]
+pub fn power_of_two_scale(lo: &[f64; 3], hi: &[f64; 3]) -> f64 {
+    // Half extents cannot overflow; the hypot-style sum divides by the largest one first.
+    let half: [f64; 3] = std::array::from_fn(|k| hi[k] * 0.5 - lo[k] * 0.5);
+    let m = half.iter().fold(0.0f64, |m, &e| m.max(e));
+    if !(m.is_finite() && m > 0.0) {
+        return 1.0;
+    }
+    let half_diagonal = m * half.iter().map(|e| (e / m) * (e / m)).sum::<f64>().sqrt();
+    // half_diagonal · 2^-(e+1) lies in [0.5, 1), so the diagonal in [1, 2).
+    let e = half_diagonal.log2().floor() as i32;
+    let mut n = -(e + 1);
+    // log2 may round across a power of two; correct by one step either way.
+    let scaled = |n: i32| half_diagonal * 2f64.powi(n.clamp(-1000, 1000));
+    if scaled(n) >= 1.0 {
+        n -= 1;
+    } else if scaled(n) < 0.5 {
+        n += 1;
+    }
+    2f64.powi(n.clamp(-1000, 1000))
+}
+
+/// [`power_of_two_scale`] of the bounding box of `positions`.
+#[must_use]
+pub fn unit_scale(positions: &[[f64; 3]]) -> f64 {
+    let (lo, hi) = bounding_box(positions);
+    power_of_two_scale(&lo, &hi)
 }
 
 /// Axis-aligned bounding box `(min, max)` of all positions. For no positions, `min` is `+∞`
@@ -116,7 +179,14 @@ pub fn bbox_diagonal(positions: &[[f64; 3]]) -> f64 {
         return 0.0;
     }
     let (lo, hi) = bounding_box(positions);
-    norm(&vector(&lo, &hi))
+    // hypot-style: the half extents cannot overflow, and the largest is divided out first, so
+    // the result is finite whenever the diagonal is.
+    let half: [f64; 3] = std::array::from_fn(|k| hi[k] * 0.5 - lo[k] * 0.5);
+    let m = half.iter().fold(0.0f64, |m, &e| m.max(e));
+    if !(m.is_finite() && m > 0.0) {
+        return 2.0 * m;
+    }
+    2.0 * (m * half.iter().map(|e| (e / m) * (e / m)).sum::<f64>().sqrt())
 }
 
 /// The interior angle in radians at each corner, `#F` entries of `[θ0, θ1, θ2]` where `θi` is

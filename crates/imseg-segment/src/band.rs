@@ -122,6 +122,13 @@ pub fn compute_band(
     triangles: &[[u32; 3]],
     config: &BandConfig,
 ) -> Result<Band, PipelineError> {
+    // Far from unit size, solve at unit size and scale back (see `scale`).
+    let s = crate::scale::solve_scale(positions);
+    if s != 1.0 {
+        let mut band = compute_band(&crate::scale::scaled(positions, s), triangles, config)?;
+        crate::scale::unscale_band(&mut band, s);
+        return Ok(band);
+    }
     let mut timings = Timings::default();
     let proxy = if config.uses_proxy(positions.len()) {
         let t = Instant::now();
@@ -164,6 +171,14 @@ pub fn band_on_mesh(
     config: &BandConfig,
     timings: &mut Timings,
 ) -> Result<Eigenpairs, PipelineError> {
+    // Far from unit size, solve at unit size and scale back (see `scale`).
+    let s = crate::scale::solve_scale(positions);
+    if s != 1.0 {
+        let scaled = crate::scale::scaled(positions, s);
+        let mut pairs = band_on_mesh(&scaled, triangles, config, timings)?;
+        crate::scale::unscale_pairs(&mut pairs, s);
+        return Ok(pairs);
+    }
     solve_band(
         positions,
         triangles,

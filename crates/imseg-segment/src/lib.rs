@@ -29,6 +29,7 @@ pub mod pipeline;
 mod pipeline_error;
 pub mod refine;
 pub mod reorder;
+pub mod scale;
 pub mod timing;
 
 pub use band::{Band, BandConfig, Operator, compute_band};

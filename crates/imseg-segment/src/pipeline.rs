@@ -151,6 +151,13 @@ pub fn segment(
     triangles: &[[u32; 3]],
     config: &SegmentConfig,
 ) -> Result<Segmentation, PipelineError> {
+    // Far from unit size, solve at unit size and scale back (see `scale`).
+    let s = crate::scale::solve_scale(positions);
+    if s != 1.0 {
+        let mut r = segment(&crate::scale::scaled(positions, s), triangles, config)?;
+        crate::scale::unscale_segmentation(&mut r, s, config.gap_rule);
+        return Ok(r);
+    }
     let mut timings = Timings::default();
     let start = Instant::now();
     let t = Instant::now();

@@ -32,6 +32,11 @@ pub fn summarize(l: &Loaded, mesh: &HalfedgeMesh) -> serde_json::Value {
     let genus = mesh.genus();
     let loops = mesh.boundary_loops();
     let (lo, hi) = geometry::bounding_box(positions);
+    // At unit scale, so that tiny and huge meshes neither underflow nor overflow; an area
+    // beyond the f64 range (a mesh at 1e300) is given as its decimal logarithm.
+    let (scaled_area, s) = geometry::surface_area_scaled(positions, triangles);
+    let area = scaled_area / s / s;
+    let area_log10 = scaled_area.log10() - 2.0 * s.log10();
     let r = &l.report;
     json!({
         "file": l.path.display().to_string(),
@@ -47,7 +52,8 @@ pub fn summarize(l: &Loaded, mesh: &HalfedgeMesh) -> serde_json::Value {
         "manifold_input": r.non_manifold_edges_split == 0 && r.non_manifold_vertices_split == 0,
         "bounding_box": { "min": lo, "max": hi },
         "bounding_box_diagonal": geometry::bbox_diagonal(positions),
-        "surface_area": geometry::surface_area(positions, triangles),
+        "surface_area": area,
+        "surface_area_log10": area_log10,
         "cleaning": {
             "welded_vertices": r.welded_vertices,
             "repeated_index_faces": r.repeated_index_faces,
@@ -85,11 +91,20 @@ fn human(s: &serde_json::Value) -> String {
         g("genus"),
         g("euler_characteristic")
     );
+    // Beyond f64 (JSON null) or subnormal (digits lost): from the logarithm.
+    let area = match (s["surface_area"].as_f64(), s["surface_area_log10"].as_f64()) {
+        (Some(a), _) if a.is_normal() || a == 0.0 => format!("{a:.6e}"),
+        (_, Some(l)) if l.is_finite() => format!(
+            "{:.6}e{} (outside the normal f64 range)",
+            10f64.powf(l - l.floor()),
+            l.floor()
+        ),
+        _ => "NaN".into(),
+    };
     let _ = writeln!(
         out,
-        "  manifold as read {}  surface area {:.6e}  bbox diagonal {:.6e}",
+        "  manifold as read {}  surface area {area}  bbox diagonal {:.6e}",
         g("manifold_input"),
-        s["surface_area"].as_f64().unwrap_or(f64::NAN),
         s["bounding_box_diagonal"].as_f64().unwrap_or(f64::NAN)
     );
     let _ = writeln!(
