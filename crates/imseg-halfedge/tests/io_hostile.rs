@@ -646,3 +646,330 @@ fn no_test_allocated_hugely() {
     // Runs alongside the others; the limit is checked once more at the end of each big case.
     assert_no_huge_allocation();
 }
+
+// Issue 20: byte-order marks, line bounds, pipes and outputs that are not regular files.
+
+/// A tetrahedron in OBJ, and the issue's extra vertex after it.
+const TET_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+fn with_bom(text: &str) -> Vec<u8> {
+    [BOM, text.as_bytes()].concat()
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped_in_every_text_format() {
+    let obj = format!("{TET_OBJ}v 5 5 5\n");
+    let plain = read_obj(obj.as_bytes()).unwrap();
+    let soup = read_obj(&with_bom(&obj)[..]).unwrap();
+    assert_eq!(soup, plain, "the first vertex is kept");
+    assert_eq!(soup.positions.len(), 5);
+    assert_eq!(soup.positions[0], [0.0, 0.0, 0.0]);
+
+    let off = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    assert_eq!(
+        read_off(&with_bom(off)[..]).unwrap(),
+        read_off(off.as_bytes()).unwrap()
+    );
+    // Also without the magic line: the count line comes first.
+    let bare = "3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    assert_eq!(read_off(&with_bom(bare)[..]).unwrap().triangles.len(), 1);
+
+    let ply = format!("{PLY_ASCII_HEAD}0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    assert_eq!(
+        read_ply(&with_bom(&ply)[..]).unwrap(),
+        read_ply(ply.as_bytes()).unwrap()
+    );
+    assert_eq!(read_seg(&with_bom("3\n1\n")[..]).unwrap(), vec![3, 1]);
+
+    // From a path, the size checks count the mark as bytes of the file.
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp_file(&dir, "b.off", &with_bom(off));
+    assert_eq!(read_path(&path).unwrap().triangles.len(), 1);
+    // A mark anywhere but at the start is data (and not a number).
+    let e = read_off(&[b"OFF\n".as_slice(), BOM, b"3 1 0\n"].concat()[..]).unwrap_err();
+    assert!(matches!(e, ReadError::Header { line: 2, .. }), "{e}");
+}
+
+#[test]
+fn lines_longer_than_the_bound_are_refused_with_their_number() {
+    use std::io::{BufReader, Read};
+    let max = imseg_halfedge::io::MAX_LINE_BYTES;
+    // 200 MiB of one comment line, produced on the fly: the reader must stop after the bound.
+    let long = || std::io::repeat(b'#').take(200 << 20);
+    for format in [Format::Obj, Format::Off, Format::Ply] {
+        let head: &[u8] = match format {
+            Format::Obj => b"v 0 0 0\n",
+            Format::Off => b"OFF\n",
+            Format::Ply => b"ply\n",
+        };
+        let e = read(BufReader::new(head.chain(long())), format).unwrap_err();
+        assert!(
+            matches!(e, ReadError::LineTooLong { line: 2, max: m } if m == max),
+            "{format:?}: {e}"
+        );
+        assert!(e.to_string().contains("line 2 is longer than"), "{e}");
+    }
+    // The ASCII PLY body has its own tokenizer; it is bounded too.
+    let head = format!("{PLY_ASCII_HEAD}0 0 0\n");
+    let e = read_ply(BufReader::new(head.as_bytes().chain(long()))).unwrap_err();
+    let body_line = PLY_ASCII_HEAD.lines().count() + 2;
+    assert!(
+        matches!(e, ReadError::LineTooLong { line, .. } if line == body_line),
+        "{e}"
+    );
+    let e = read_seg(BufReader::new(b"1\n2\n".chain(long()))).unwrap_err();
+    assert!(matches!(e, ReadError::LineTooLong { line: 3, .. }), "{e}");
+    // A line of exactly the bound is fine.
+    let mut exact = vec![b'#'; max];
+    exact.push(b'\n');
+    exact.extend_from_slice(TET_OBJ.as_bytes());
+    assert_eq!(read_obj(&exact[..]).unwrap().triangles.len(), 4);
+    assert_no_huge_allocation();
+}
+
+#[test]
+fn a_long_line_inside_gzip_is_refused_too() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("long.obj.gz");
+    let mut gz = flate2::write::GzEncoder::new(
+        std::fs::File::create(&path).unwrap(),
+        flate2::Compression::fast(),
+    );
+    gz.write_all(b"v 0 0 0\n").unwrap();
+    let chunk = vec![b'#'; 1 << 16];
+    for _ in 0..(3 * imseg_halfedge::io::MAX_LINE_BYTES / chunk.len()) {
+        gz.write_all(&chunk).unwrap();
+    }
+    gz.write_all(b"\nv 1 0 0\n").unwrap();
+    gz.finish().unwrap();
+    let e = read_path(&path).unwrap_err();
+    assert!(
+        matches!(e.kind(), ReadError::LineTooLong { line: 2, .. }),
+        "{e}"
+    );
+    assert!(
+        e.to_string().starts_with(&path.display().to_string()),
+        "{e}"
+    );
+}
+
+#[test]
+fn seg_labels_beyond_u32_are_out_of_range() {
+    let e = read_seg("0\n4294967296\n".as_bytes()).unwrap_err();
+    assert!(
+        matches!(&e, ReadError::Syntax { line: 2, message } if message.contains("out of range")),
+        "{e}"
+    );
+    let e = read_seg("0\n-3\n".as_bytes()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("expected a non-negative integer label"),
+        "{e}"
+    );
+}
+
+#[test]
+fn four_dimensional_off_is_named_as_such() {
+    for magic in ["4OFF", "4nOFF", "C4OFF"] {
+        let text = format!("{magic}\n3 1 0\n0 0 0 0\n1 0 0 0\n0 1 0 0\n3 0 1 2\n");
+        let e = read_off(text.as_bytes()).unwrap_err();
+        assert!(
+            matches!(&e, ReadError::Header { line: 1, message } if message.contains("only 3-dimensional OFF")),
+            "{magic}: {e}"
+        );
+    }
+}
+
+#[test]
+fn the_file_face_count_counts_polygons_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let quads = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nf 1 2 3 4\nf 1 2 5\n";
+    let read =
+        imseg_halfedge::io::read_path_as(&tmp_file(&dir, "q.obj", quads.as_bytes()), None).unwrap();
+    assert_eq!((read.faces, read.soup.triangles.len()), (2, 3));
+    let off = "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+    let read = imseg_halfedge::io::read_path_as(
+        &tmp_file(&dir, "q.dat", off.as_bytes()),
+        Some(Format::Off),
+    )
+    .unwrap();
+    assert_eq!((read.faces, read.soup.triangles.len()), (1, 2));
+}
+
+/// Makes a FIFO at `path` with mkfifo(1); false (with a note on stderr) where that fails.
+#[cfg(unix)]
+fn mkfifo(path: &Path) -> bool {
+    let ok = std::process::Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .is_ok_and(|s| s.success());
+    if !ok {
+        eprintln!("skipping: mkfifo {} failed", path.display());
+    }
+    ok
+}
+
+#[cfg(unix)]
+#[test]
+fn a_fifo_is_streamed_not_size_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("p.off");
+    if !mkfifo(&path) {
+        return;
+    }
+    let writer = {
+        let path = path.clone();
+        std::thread::spawn(move || {
+            std::fs::write(&path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").unwrap();
+        })
+    };
+    // The FIFO's size is 0; a size check would refuse "3 vertices, at most 0 are possible".
+    let soup = read_path(&path).unwrap();
+    writer.join().unwrap();
+    assert_eq!(soup.triangles, vec![[0, 1, 2]]);
+}
+
+#[test]
+fn staged_outputs_appear_only_when_committed() {
+    use imseg_halfedge::io::stage;
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.txt"), dir.path().join("b.txt"));
+    let listing = || {
+        let mut n: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        n.sort();
+        n
+    };
+    {
+        let sa = stage(&a, |w| w.write_all(b"a")).unwrap();
+        let _sb = stage(&b, |w| w.write_all(b"b")).unwrap();
+        assert_eq!(listing().len(), 2, "two temporaries");
+        assert!(!a.exists() && !b.exists());
+        drop(sa);
+    }
+    assert!(
+        listing().is_empty(),
+        "dropped without a commit: nothing left"
+    );
+    // A failing writer leaves nothing either.
+    let e = stage(&a, |_| Err(std::io::Error::other("boom"))).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with(&format!("cannot write {}: boom", a.display())),
+        "{e}"
+    );
+    assert!(listing().is_empty());
+    let sa = stage(&a, |w| w.write_all(b"a")).unwrap();
+    let sb = stage(&b, |w| w.write_all(b"b")).unwrap();
+    sa.commit().unwrap();
+    sb.commit().unwrap();
+    assert_eq!(listing(), vec!["a.txt", "b.txt"]);
+    assert_eq!(std::fs::read(&b).unwrap(), b"b");
+    // A folder is never a destination.
+    let e = stage(dir.path(), |w| w.write_all(b"x")).unwrap_err();
+    assert!(e.to_string().contains("it is a folder"), "{e}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_symlink_is_followed_and_stays_a_link() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("sub").join("real.seg");
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    std::fs::write(&real, "old\n").unwrap();
+    let link = dir.path().join("link.seg");
+    std::os::unix::fs::symlink("sub/real.seg", &link).unwrap();
+    imseg_halfedge::io::write_seg_path(&link, &[1, 2]).unwrap();
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read_to_string(&real).unwrap(), "1\n2\n");
+    // A dangling link names the file to create, in the target's folder.
+    let dangling = dir.path().join("dangling.seg");
+    std::os::unix::fs::symlink("sub/new.seg", &dangling).unwrap();
+    imseg_halfedge::io::write_seg_path(&dangling, &[7]).unwrap();
+    assert!(
+        std::fs::symlink_metadata(&dangling)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("sub/new.seg")).unwrap(),
+        "7\n"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path().join("sub")).unwrap().count(),
+        2,
+        "no temporaries"
+    );
+}
+
+/// Makes a character device node (`mknod -m666 PATH c MAJOR MINOR`); false with a note on
+/// stderr where that is not possible (not root, or a file system without device nodes).
+#[cfg(unix)]
+fn mknod(path: &Path, major: u32, minor: u32) -> bool {
+    let ok = std::process::Command::new("mknod")
+        .args(["-m666"])
+        .arg(path)
+        .args(["c", &major.to_string(), &minor.to_string()])
+        .status()
+        .is_ok_and(|s| s.success())
+        && std::fs::OpenOptions::new().write(true).open(path).is_ok();
+    if !ok {
+        eprintln!(
+            "skipping: cannot make the device node {} {major},{minor} (needs root and a file system that allows devices)",
+            path.display()
+        );
+    }
+    ok
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_and_fifos_are_written_through_not_replaced() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    // A FIFO: the bytes arrive at its reader, and it stays a FIFO.
+    let fifo = dir.path().join("out.fifo");
+    if mkfifo(&fifo) {
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(&fifo).unwrap())
+        };
+        imseg_halfedge::io::write_seg_path(&fifo, &[4, 5]).unwrap();
+        assert_eq!(reader.join().unwrap(), b"4\n5\n");
+        assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    }
+    let null = dir.path().join("mynull");
+    if mknod(&null, 1, 3) {
+        imseg_halfedge::io::write_seg_path(&null, &[1]).unwrap();
+        assert!(
+            std::fs::metadata(&null)
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+    }
+    let full = dir.path().join("myfull");
+    if mknod(&full, 1, 7) {
+        let e = imseg_halfedge::io::write_seg_path(&full, &[1]).unwrap_err();
+        assert!(e.to_string().contains("No space left on device"), "{e}");
+        assert!(
+            std::fs::metadata(&full)
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+    }
+    // Nothing else appeared next to them.
+    let names = std::fs::read_dir(dir.path()).unwrap().count();
+    assert!(names <= 3, "temporaries left: {names}");
+}
