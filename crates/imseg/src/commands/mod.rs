@@ -47,20 +47,26 @@ pub fn pipeline_failure(e: PipelineError, mesh: &Path) -> Failure {
 /// position were kept apart (a triangle soup whose faces do not connect).
 pub fn mesh_failure(e: PipelineError, loaded: &Loaded) -> Failure {
     let failure = pipeline_failure(e, &loaded.path);
-    let shared = unwelded_vertices(&loaded.soup.positions);
-    if shared == 0 {
+    let Some(hint) = weld_hint(loaded) else {
         return failure;
-    }
-    let hint = format!(
-        "hint: {shared} of {} vertices share their position with another vertex, so the faces \
-         are not connected there; --weld joins them",
-        loaded.soup.n_vertices()
-    );
+    };
     match failure {
         Failure::Input(e) => Failure::Input(anyhow::anyhow!("{e:#}\n{hint}")),
         Failure::Runtime(e) => Failure::Runtime(anyhow::anyhow!("{e:#}\n{hint}")),
         other => other,
     }
+}
+
+/// "hint: … --weld joins them" when vertices that share a position were kept apart.
+pub fn weld_hint(loaded: &Loaded) -> Option<String> {
+    let shared = unwelded_vertices(&loaded.soup.positions);
+    (shared > 0).then(|| {
+        format!(
+            "hint: {shared} of {} vertices share their position with another vertex, so the \
+             faces are not connected there; --weld joins them",
+            loaded.soup.n_vertices()
+        )
+    })
 }
 
 /// Vertices whose position (bit for bit) another vertex has too.

@@ -12,7 +12,7 @@ use serde_json::json;
 use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
 use crate::commands::options::{band_config, check_proxy};
 use crate::commands::render::{check_picture, write_picture};
-use crate::commands::{mesh_failure, note, print_json, print_text};
+use crate::commands::{mesh_failure, note, print_json, print_text, weld_hint};
 use crate::failure::{Classify, CmdResult, input};
 use crate::load::{Loaded, load};
 use crate::output::Guard;
@@ -58,6 +58,19 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         });
         segment(&soup.positions, &soup.triangles, &config).map_err(|e| mesh_failure(e, &loaded))?
     };
+    // Several components may be a soup that was never welded: say how to join it.
+    let split = result
+        .levels
+        .iter()
+        .any(|l| l.labels_split_by_component > 0);
+    if split || result.n_zero_eigenvalues > 1 {
+        if let Some(hint) = weld_hint(&loaded) {
+            note(&format!(
+                "imseg: {} is in several pieces; {hint}",
+                mesh_path.display()
+            ));
+        }
+    }
     let input_labels: Vec<Vec<u32>> = result
         .levels
         .iter()
