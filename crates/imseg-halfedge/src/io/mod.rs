@@ -132,7 +132,7 @@ fn read_sized<R: BufRead>(
 fn open(path: &Path) -> Result<(Box<dyn BufRead>, Option<u64>), ReadError> {
     let file = File::open(path)?;
     let meta = file.metadata()?;
-    let size = meta.is_file().then(|| meta.len());
+    let size = meta.is_file().then_some(meta.len());
     let reader = BufReader::with_capacity(1 << 16, file);
     if is_gz(path) {
         Ok((gunzip(reader, true)?, None))

@@ -16,7 +16,12 @@ pub(crate) const BLIND_CAPACITY: usize = 1 << 16;
 
 /// Longest line (bytes, without its newline) a text reader accepts: 1 MiB. The longest lines of
 /// real files are polygons with many corners (a 100,000-corner OBJ face is about 700 KB).
+#[cfg(not(fuzzing))]
 pub const MAX_LINE_BYTES: usize = 1 << 20;
+/// Longest line a text reader accepts; under `cargo fuzz` (`--cfg fuzzing`) 128 bytes, so that
+/// fuzz inputs of a few KB reach the bound.
+#[cfg(fuzzing)]
+pub const MAX_LINE_BYTES: usize = 128;
 
 /// The UTF-8 byte-order mark some editors write at the start of a text file.
 const BOM: &[u8] = b"\xEF\xBB\xBF";

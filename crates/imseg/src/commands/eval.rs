@@ -63,7 +63,7 @@ pub fn run(args: &EvalArgs) -> CmdResult {
             "mean": metrics_json(&mean),
         }))?;
     } else {
-        print_text(&human(args, &mesh, count_segments(&pred), &rows, &mean))?;
+        print_text(&human(args, mesh, count_segments(&pred), &rows, &mean))?;
     }
     Ok(())
 }
