@@ -18,10 +18,12 @@ pub(crate) const BLIND_CAPACITY: usize = 1 << 16;
 /// real files are polygons with many corners (a 100,000-corner OBJ face is about 700 KB).
 #[cfg(not(fuzzing))]
 pub const MAX_LINE_BYTES: usize = 1 << 20;
-/// Longest line a text reader accepts; under `cargo fuzz` (`--cfg fuzzing`) 128 bytes, so that
-/// fuzz inputs of a few KB reach the bound.
+/// Longest line a text reader accepts; under `cargo fuzz` (`--cfg fuzzing`) 2 KiB, so that fuzz
+/// inputs of a few KB reach the bound. It must stay above the longest line the writers make
+/// (about 1,040 bytes: an OBJ/OFF vertex line of three subnormal coordinates, which `{}`
+/// prints in full decimal), or a write → read round trip would fail.
 #[cfg(fuzzing)]
-pub const MAX_LINE_BYTES: usize = 128;
+pub const MAX_LINE_BYTES: usize = 2048;
 
 /// The UTF-8 byte-order mark some editors write at the start of a text file.
 const BOM: &[u8] = b"\xEF\xBB\xBF";
