@@ -53,10 +53,11 @@ use serde_json::json;
 
 use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs};
 use crate::commands::eval::{METRIC_TITLES, cell, count_segments, metrics_json};
-use crate::commands::options::band_config;
-use crate::commands::{pipeline_failure, print_json, print_text};
+use crate::commands::options::{band_config, check_proxy};
+use crate::commands::{mesh_failure, note, print_json, print_text};
 use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::{Loaded, load};
+use crate::lock::{Lock, Refused};
 use crate::output::Guard;
 
 /// The summary file in every output folder.
@@ -334,6 +335,7 @@ struct Outcome {
 fn message(f: &Failure) -> String {
     match f {
         Failure::Input(e) | Failure::Runtime(e) => format!("{e:#}"),
+        Failure::StdoutClosed => "standard output was closed".into(),
     }
 }
 
@@ -362,7 +364,10 @@ fn read_truths(model: &Model, loaded: &Loaded) -> CmdResult<Vec<Vec<u32>>> {
     model
         .truths
         .iter()
-        .map(|t| crate::commands::eval::read_labels(t, &model.path, &loaded.input))
+        .map(|t| {
+            let triangles = loaded.input.n_faces();
+            crate::commands::eval::read_labels(t, &model.path, triangles, loaded.file_faces)
+        })
         .collect()
 }
 
@@ -374,6 +379,7 @@ fn segment_model(
     line: &mut SummaryLine,
 ) -> CmdResult<(Vec<u32>, serde_json::Value)> {
     let loaded = load(&model.path, &CleanArgs::default())?;
+    check_proxy(&ctx.config.band, loaded.soup.n_vertices())?;
     line.vertices = Some(loaded.input_vertices);
     line.faces = Some(loaded.input_faces);
     let truths = read_truths(model, &loaded)?;
@@ -394,7 +400,7 @@ fn segment_model(
         }
     };
     let result = segment(&loaded.soup.positions, &loaded.soup.triangles, &config)
-        .map_err(|e| pipeline_failure(e, &model.path))?;
+        .map_err(|e| mesh_failure(e, &loaded))?;
     let level = &result.levels[0];
     let labels = input_face_labels(
         &loaded.input.triangles,
@@ -540,10 +546,11 @@ fn write_outputs(
         write_seg(w, labels)
     })?;
     let text = serde_json::to_string_pretty(report).runtime_err("cannot encode the report")?;
-    // Written last: its presence marks the model as done.
+    // Renamed last: its presence marks the model as done.
     guard.write(&ctx.out.join(format!("{}.json", model.name)), |w| {
         w.write_all(text.as_bytes())
-    })
+    })?;
+    guard.commit()
 }
 
 /// The summary line stored in a finished model's `.json` and the settings it was made with,
@@ -578,11 +585,19 @@ struct Appender {
 
 impl Appender {
     fn open(path: PathBuf) -> CmdResult<Self> {
-        let file = OpenOptions::new()
+        let mut file = OpenOptions::new()
             .create(true)
             .append(true)
+            .read(true)
             .open(&path)
             .input_err(format!("cannot open {} for appending", path.display()))?;
+        // A run killed in the middle of a line leaves it without its newline; end it, so the
+        // next line starts on a line of its own (the torn one is skipped by resuming and
+        // reported as incomplete by batch-report, and its model's line is written again).
+        if ends_torn(&mut file).runtime_err(format!("cannot read {}", path.display()))? {
+            file.write_all(b"\n")
+                .runtime_err(format!("cannot append to {}", path.display()))?;
+        }
         Ok(Self {
             path,
             file: Mutex::new(file),
@@ -602,6 +617,60 @@ impl Appender {
             .and_then(|()| file.flush())
             .runtime_err(format!("cannot append to {}", self.path.display()))
     }
+}
+
+/// Whether `file` is not empty and does not end with a newline.
+fn ends_torn(file: &mut File) -> std::io::Result<bool> {
+    use std::io::{Read, Seek, SeekFrom};
+    let len = file.metadata()?.len();
+    if len == 0 {
+        return Ok(false);
+    }
+    file.seek(SeekFrom::Start(len - 1))?;
+    let mut last = [0u8];
+    file.read_exact(&mut last)?;
+    Ok(last[0] != b'\n')
+}
+
+/// The lock file of shard `i/n` in the output folder.
+fn shard_lock_path(out: &Path, shard: usize, shards: usize) -> PathBuf {
+    out.join(format!(".batch-shard-{shard}-of-{shards}.lock"))
+}
+
+/// Takes the lock of shard `i/n` on `out`: two processes never run the same shard into one
+/// folder (different shards may, as a cluster job array does).
+fn lock_shard(out: &Path, shard: usize, shards: usize) -> CmdResult<Lock> {
+    let path = shard_lock_path(out, shard, shards);
+    Lock::acquire(&path).map_err(|r| match r {
+        Refused::Held(pid) => input(format!(
+            "another imseg batch{} is running shard {shard}/{shards} into {} (lock file {}); \
+             wait for it to finish, or remove the lock file if that process is gone",
+            pid.map_or_else(String::new, |p| format!(" (pid {p})")),
+            out.display(),
+            path.display()
+        )),
+        Refused::Io(e) => Failure::Input(
+            anyhow::Error::new(e).context(format!("cannot create lock file {}", path.display())),
+        ),
+    })
+}
+
+/// Claims one model for this process (`OUT/.<name>.lock`), so that no two processes ever
+/// segment the same model, whatever shards they were given; `Err` says why it is skipped
+/// (another process has it, or it was finished since the folder was scanned).
+fn claim_model(ctx: &Context, model: &Model) -> Result<Lock, String> {
+    let path = ctx.out.join(format!(".{}.lock", model.name));
+    let lock = Lock::acquire(&path).map_err(|r| match r {
+        Refused::Held(pid) => format!(
+            "being segmented by another process{}, skipped",
+            pid.map_or_else(String::new, |p| format!(" (pid {p})"))
+        ),
+        Refused::Io(e) => format!("cannot create lock file {}: {e}", path.display()),
+    })?;
+    if finished_line(&ctx.out, model).is_some() {
+        return Err("finished by another process meanwhile, skipped".into());
+    }
+    Ok(lock)
 }
 
 /// The progress bar over the models of this shard (drawn only when stderr is a terminal).
@@ -637,7 +706,7 @@ fn log(bar: &ProgressBar, done: usize, total: usize, line: &SummaryLine) {
             line.seconds
         ),
     };
-    bar.suspend(|| eprintln!("imseg: [{done}/{total}] {text}"));
+    bar.suspend(|| note(&format!("imseg: [{done}/{total}] {text}")));
 }
 
 /// Runs `imseg batch`.
@@ -662,6 +731,7 @@ pub fn run(args: &BatchArgs) -> CmdResult {
         .collect();
     std::fs::create_dir_all(&args.out)
         .input_err(format!("cannot create folder {}", args.out.display()))?;
+    let _shard_lock = lock_shard(&args.out, shard, shards)?;
     let mut config = SegmentConfig::default();
     config.band = band_config(&args.band)?;
     crate::commands::options::apply_method(&args.method, &mut config)?;
@@ -719,20 +789,32 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     }
     if skipped > 0 {
         bar.suspend(|| {
-            eprintln!(
+            note(&format!(
                 "imseg: {skipped} of {total} models already done in {}, skipped",
                 args.out.display()
-            );
+            ));
         });
     }
 
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(skipped);
+    // Models another process claimed or finished after the scan.
+    let elsewhere = AtomicUsize::new(0);
     let failures: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
     let work = || {
         loop {
             let i = next.fetch_add(1, Ordering::Relaxed);
             let Some(model) = todo.get(i) else { break };
+            let _claim = match claim_model(&ctx, model) {
+                Ok(lock) => lock,
+                Err(why) => {
+                    elsewhere.fetch_add(1, Ordering::Relaxed);
+                    let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    bar.suspend(|| note(&format!("imseg: [{done}/{total}] {}: {why}", model.name)));
+                    bar.inc(1);
+                    continue;
+                }
+            };
             bar.set_message(model.name.clone());
             let mut outcome = process(model, &ctx);
             if let Err(f) = appender.append(&outcome.line) {
@@ -762,18 +844,20 @@ pub fn run(args: &BatchArgs) -> CmdResult {
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
     failures.sort_by_key(|f| f.0);
-    let processed = todo.len();
+    let elsewhere = elsewhere.into_inner();
+    let processed = todo.len() - elsewhere;
     let mut text = format!(
-        "{total} models (shard {shard}/{shards} of {}): {} segmented, {skipped} skipped, {} failed; summary in {}\n",
+        "{total} models (shard {shard}/{shards} of {}): {} segmented, {} skipped, {} failed; summary in {}\n",
         all.len(),
         processed - failures.len(),
+        skipped + elsewhere,
         failures.len(),
         summary_path.display()
     );
     for (i, e) in &failures {
         let _ = writeln!(text, "  {}: {e}", todo[*i].name);
     }
-    print_text(&text);
+    print_text(&text)?;
     if failures.is_empty() {
         Ok(())
     } else {
@@ -870,8 +954,10 @@ impl Group {
     }
 }
 
-/// Reads the summary lines of one folder (or of a `.jsonl` file named directly).
-fn read_summary(dir: &Path) -> CmdResult<Vec<SummaryLine>> {
+/// Reads the summary lines of one folder (or of a `.jsonl` file named directly); with the
+/// places of incomplete records (lines cut short, as a killed run leaves them: JSON that ends
+/// early), which are reported, not fatal. Any other malformed line is an input error.
+fn read_summary(dir: &Path) -> CmdResult<(Vec<SummaryLine>, Vec<String>)> {
     let path = if dir.is_dir() {
         dir.join(SUMMARY)
     } else {
@@ -879,19 +965,26 @@ fn read_summary(dir: &Path) -> CmdResult<Vec<SummaryLine>> {
     };
     let file = File::open(&path).input_err(format!("cannot open {}", path.display()))?;
     let mut lines = Vec::new();
-    for (i, text) in BufReader::new(file).lines().enumerate() {
+    let mut incomplete = Vec::new();
+    for (i, text) in BufReader::new(file).split(b'\n').enumerate() {
         let text = text.input_err(format!("cannot read {}", path.display()))?;
+        let text = String::from_utf8_lossy(&text);
         if text.trim().is_empty() {
             continue;
         }
-        let line: SummaryLine = serde_json::from_str(&text).input_err(format!(
-            "{}: line {}: not a summary line",
-            path.display(),
-            i + 1
-        ))?;
-        lines.push(line);
+        match serde_json::from_str::<SummaryLine>(&text) {
+            Ok(line) => lines.push(line),
+            Err(e) if e.is_eof() => incomplete.push(format!("{}: line {}", path.display(), i + 1)),
+            Err(e) => {
+                return Err(e).input_err(format!(
+                    "{}: line {}: not a summary line",
+                    path.display(),
+                    i + 1
+                ));
+            }
+        }
     }
-    Ok(lines)
+    Ok((lines, incomplete))
 }
 
 /// The order of categories in the report: the benchmark's, then others by name, `other` last.
@@ -907,10 +1000,13 @@ fn category_rank(name: &str) -> (usize, String) {
 pub fn report(args: &BatchReportArgs) -> CmdResult {
     // Last line wins per model, across folders in the order given.
     let mut merged: BTreeMap<String, SummaryLine> = BTreeMap::new();
+    let mut incomplete = Vec::new();
     for dir in &args.dirs {
-        for line in read_summary(dir)? {
+        let (read, torn) = read_summary(dir)?;
+        for line in read {
             merged.insert(line.model.clone(), line);
         }
+        incomplete.extend(torn);
     }
     let mut lines: Vec<SummaryLine> = merged.into_values().collect();
     lines.sort_by_cached_key(|l| natural_key(&l.model));
@@ -937,7 +1033,8 @@ pub fn report(args: &BatchReportArgs) -> CmdResult {
                 "rand_index_error": l.metrics.as_ref().map(|m| m.rand_index_error),
                 "error": l.error,
             })).collect::<Vec<_>>(),
-        }));
+            "incomplete_records": incomplete,
+        }))?;
         return Ok(());
     }
     let mut rows: Vec<(String, &Group)> = groups.values().map(|(n, g)| (n.clone(), g)).collect();
@@ -985,7 +1082,13 @@ pub fn report(args: &BatchReportArgs) -> CmdResult {
             l.error.as_deref().unwrap_or_default()
         );
     }
-    print_text(&out);
+    for place in &incomplete {
+        let _ = writeln!(
+            out,
+            "incomplete record: {place} (cut short, as by a killed run; skipped)"
+        );
+    }
+    print_text(&out)?;
     Ok(())
 }
 

@@ -9,12 +9,14 @@ mod render;
 mod segment;
 mod spectrum;
 
+use std::io::Write as _;
 use std::path::Path;
 
 use imseg_segment::PipelineError;
 
 use crate::cli::{Cli, Command};
 use crate::failure::{CmdResult, Failure};
+use crate::load::Loaded;
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> CmdResult {
@@ -41,14 +43,69 @@ pub fn pipeline_failure(e: PipelineError, mesh: &Path) -> Failure {
     }
 }
 
-/// Prints a JSON value as one line on stdout.
-#[allow(clippy::print_stdout)]
-pub fn print_json(value: &serde_json::Value) {
-    println!("{value}");
+/// [`pipeline_failure`] for a loaded mesh, with a hint to `--weld` when vertices that share a
+/// position were kept apart (a triangle soup whose faces do not connect).
+pub fn mesh_failure(e: PipelineError, loaded: &Loaded) -> Failure {
+    let failure = pipeline_failure(e, &loaded.path);
+    let Some(hint) = weld_hint(loaded) else {
+        return failure;
+    };
+    match failure {
+        Failure::Input(e) => Failure::Input(anyhow::anyhow!("{e:#}\n{hint}")),
+        Failure::Runtime(e) => Failure::Runtime(anyhow::anyhow!("{e:#}\n{hint}")),
+        other => other,
+    }
 }
 
-/// Prints human report text on stdout.
-#[allow(clippy::print_stdout)]
-pub fn print_text(text: &str) {
-    print!("{text}");
+/// "hint: … --weld joins them" when vertices that share a position were kept apart.
+pub fn weld_hint(loaded: &Loaded) -> Option<String> {
+    let shared = unwelded_vertices(&loaded.soup.positions);
+    (shared > 0).then(|| {
+        format!(
+            "hint: {shared} of {} vertices share their position with another vertex, so the \
+             faces are not connected there; --weld joins them",
+            loaded.soup.n_vertices()
+        )
+    })
+}
+
+/// Vertices whose position (bit for bit) another vertex has too.
+fn unwelded_vertices(positions: &[[f64; 3]]) -> usize {
+    let mut keys: Vec<[u64; 3]> = positions.iter().map(|p| p.map(f64::to_bits)).collect();
+    keys.sort_unstable();
+    let mut shared = 0;
+    let mut i = 0;
+    while i < keys.len() {
+        let run = keys[i..].iter().take_while(|k| **k == keys[i]).count();
+        if run > 1 {
+            shared += run;
+        }
+        i += run;
+    }
+    shared
+}
+
+/// Prints a JSON value as one line on stdout.
+pub fn print_json(value: &serde_json::Value) -> CmdResult {
+    print_text(&format!("{value}\n"))
+}
+
+/// Prints human report text on stdout. A closed pipe is [`Failure::StdoutClosed`] (a quiet
+/// exit 0); any other write error (a full device) is a runtime failure (exit 1).
+pub fn print_text(text: &str) -> CmdResult {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure::StdoutClosed),
+        Err(e) => Err(Failure::Runtime(
+            anyhow::Error::new(e).context("cannot write to standard output"),
+        )),
+    }
+}
+
+/// Writes a note on stderr. Errors are ignored: stderr is where errors would be reported, and
+/// a note is not worth failing a command for.
+pub fn note(text: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{text}");
 }
