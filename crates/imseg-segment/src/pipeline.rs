@@ -143,8 +143,11 @@ pub struct Level {
 pub struct Segmentation {
     /// The band and, when used, the proxy with its prolongation.
     pub band: Band,
-    /// Number of (near) zero eigenvalues of the band: connected components.
+    /// Number of (near) zero eigenvalues of the band: connected components, as far as the
+    /// band can tell (a mesh of more components than the band has values shows fewer).
     pub n_zero_eigenvalues: usize,
+    /// Connected components of the mesh (faces sharing a vertex), counted on the faces.
+    pub n_components: usize,
     /// Every gap candidate in `k_range`, best first.
     pub candidates: Vec<Candidate>,
     /// The `k` of the first (or only) level.
@@ -353,6 +356,7 @@ pub fn segment(
     }
     Ok(Segmentation {
         n_zero_eigenvalues: n_zero,
+        n_components: topology.components.1,
         candidates,
         chosen_k,
         refinement,

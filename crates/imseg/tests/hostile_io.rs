@@ -576,19 +576,31 @@ fn the_proxy_is_checked_only_when_it_is_used() {
 #[test]
 fn extreme_scales_segment_like_the_unit_grid() {
     let dir = tempfile::tempdir().unwrap();
-    let labels = |scale: f64| {
+    let labels = |scale: f64, method: &str| {
         // Not a square: the first nonzero eigenvalue is simple, so the 2-split is well defined.
         let mesh = dir.path().join(format!("g{scale:e}.obj"));
         std::fs::write(&mesh, rectangle(10, 5, scale)).unwrap();
-        let seg = dir.path().join(format!("g{scale:e}.seg"));
-        let (code, _, err) = segment(&mesh, &["--seg".as_ref(), seg.as_os_str()]);
+        let seg = dir.path().join(format!("g{scale:e}-{method}.seg"));
+        let (code, _, err) = segment(
+            &mesh,
+            &[
+                "--seg".as_ref(),
+                seg.as_os_str(),
+                "--method".as_ref(),
+                method.as_ref(),
+            ],
+        );
         assert_eq!(code, 0, "scale {scale:e}: {err}");
         std::fs::read_to_string(seg).unwrap()
     };
-    let unit = labels(1.0);
-    assert_eq!(unit.lines().filter(|l| *l == "0").count(), 36, "{unit}");
-    for scale in [1e-160, 1e154, 1e300] {
-        assert_eq!(labels(scale), unit, "scale {scale:e}");
+    for method in ["kmeans", "parts"] {
+        let unit = labels(1.0, method);
+        if method == "kmeans" {
+            assert_eq!(unit.lines().filter(|l| *l == "0").count(), 36, "{unit}");
+        }
+        for scale in [1e-160, 1e154, 1e300] {
+            assert_eq!(labels(scale, method), unit, "{method}, scale {scale:e}");
+        }
     }
 }
 

@@ -63,7 +63,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         .levels
         .iter()
         .any(|l| l.labels_split_by_component > 0);
-    if split || result.n_zero_eigenvalues > 1 {
+    if split || result.n_zero_eigenvalues > 1 || result.n_components > 1 {
         if let Some(hint) = weld_hint(&loaded) {
             note(&format!(
                 "imseg: {} is in several pieces; {hint}",
