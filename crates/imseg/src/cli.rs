@@ -95,6 +95,13 @@ pub struct BatchArgs {
     /// its face-connected pieces (the benchmark's preprocessing, on by default).
     #[arg(long)]
     pub no_component_split: bool,
+    /// Also write one mesh per segment of every model into `OUT/<model>/` (as `segment
+    /// --parts`).
+    #[arg(long)]
+    pub parts: bool,
+    /// Format of the --parts files (default: each model's own).
+    #[arg(long, value_enum, value_name = "FORMAT", requires = "parts")]
+    pub parts_format: Option<PartsFormat>,
 }
 
 /// `imseg batch-report`.
@@ -134,6 +141,48 @@ pub struct MethodArgs {
     /// the first k eigenvectors at full resolution (no fine factorization; faster).
     #[arg(long)]
     pub prolongated_band: bool,
+}
+
+/// The mesh format of `--parts` files.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum PartsFormat {
+    /// Wavefront OBJ.
+    Obj,
+    /// OFF.
+    Off,
+    /// Binary PLY with each face's colour and its `face_id` in the input.
+    Ply,
+    /// Binary STL.
+    Stl,
+    /// glTF 2.0 binary, one part per file.
+    Glb,
+}
+
+/// The segmentation as files: per-part meshes, groups, nodes, vertex labels, index maps.
+#[derive(Debug, Args, Clone, Default)]
+pub struct PartsArgs {
+    /// Write one mesh per segment into this existing folder (`<stem>.part-<label>.<ext>`), plus
+    /// `<stem>.parts.json` (label, face and vertex counts, area, bounding box, file of each).
+    #[arg(long, value_name = "DIR")]
+    pub parts: Option<PathBuf>,
+    /// Format of the --parts files (default: the input's format).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub parts_format: Option<PartsFormat>,
+    /// Write one OBJ with a group `g segment_<label>` per segment.
+    #[arg(long, value_name = "FILE.obj")]
+    pub obj_groups: Option<PathBuf>,
+    /// Write one glTF binary with a node `segment_<label>` per segment (statistics in its
+    /// extras, the input face of every triangle as `_FACE_ID`, the segment's colour).
+    #[arg(long, value_name = "FILE.glb")]
+    pub glb: Option<PathBuf>,
+    /// Write one label per input vertex (the majority of its faces, ties to the smallest
+    /// label; -1 for a vertex no face uses).
+    #[arg(long, value_name = "FILE")]
+    pub vertex_labels: Option<PathBuf>,
+    /// Write, per segment, the input face of each of its faces and the input vertex of each of
+    /// its vertices, as JSON (the way back from the parts to the input).
+    #[arg(long, value_name = "FILE.json")]
+    pub index_map: Option<PathBuf>,
 }
 
 /// The axis drawn upwards in pictures.
@@ -382,6 +431,8 @@ pub struct SegmentArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub files: PartsArgs,
     #[command(flatten)]
     pub method: MethodArgs,
     #[command(flatten)]

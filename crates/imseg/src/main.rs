@@ -10,6 +10,7 @@ mod failure;
 mod load;
 mod lock;
 mod output;
+mod parts_out;
 mod plot;
 mod progress;
 mod render;

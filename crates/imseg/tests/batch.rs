@@ -337,3 +337,39 @@ fn a_model_without_truth_fails_from_gt_and_the_batch_goes_on() {
     assert!(b["metrics"].is_null());
     assert!(out.join("a.json").is_file() && !out.join("b.json").exists());
 }
+
+#[test]
+fn batch_writes_the_parts_of_every_model_into_its_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let meshes = dir.path().join("meshes");
+    std::fs::create_dir(&meshes).unwrap();
+    std::fs::copy(cat(), meshes.join("a.obj")).unwrap();
+    std::fs::copy(cat(), meshes.join("b.obj")).unwrap();
+    let out = dir.path().join("out");
+    let (code, _, err) = run(imseg()
+        .arg("batch")
+        .arg(&meshes)
+        .arg("--out")
+        .arg(&out)
+        .args(["-k", "3", "--parts", "--parts-format", "stl"]));
+    assert_eq!(code, 0, "{err}");
+    for model in ["a", "b"] {
+        let folder = out.join(model);
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(folder.join(format!("{model}.parts.json"))).unwrap(),
+        )
+        .unwrap();
+        let parts = summary["parts"].as_array().unwrap();
+        assert!(!parts.is_empty());
+        let mut faces = 0;
+        for p in parts {
+            let file = std::path::PathBuf::from(p["file"].as_str().unwrap());
+            assert!(file.starts_with(&folder) && file.extension().unwrap() == "stl");
+            let bytes = std::fs::read(&file).unwrap();
+            let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as u64;
+            assert_eq!(n, p["faces"].as_u64().unwrap());
+            faces += n;
+        }
+        assert_eq!(faces, 15894, "every face of {model} in one part");
+    }
+}

@@ -35,8 +35,10 @@
 
 mod atomic;
 mod error;
+mod glb;
 mod inflate;
 mod obj;
+mod obj_groups;
 mod off;
 mod ply;
 mod ply_write;
@@ -50,7 +52,9 @@ use std::path::Path;
 
 pub use atomic::{Staged, stage, write_atomically};
 pub use error::{ReadError, WriteError};
+pub use glb::{MAX_FACE_ID, write_glb};
 pub use obj::{read_obj, write_obj};
+pub use obj_groups::write_obj_groups;
 pub use off::{read_off, write_off};
 pub use ply::read_ply;
 pub use ply_write::{PlyOptions, write_ply};

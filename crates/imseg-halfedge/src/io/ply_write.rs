@@ -11,6 +11,7 @@
 //! property list uchar int vertex_indices
 //! [property uchar red / green / blue]
 //! [property int label]
+//! [property int face_id]
 //! end_header
 //! ```
 //! Positions are stored as `float` (f32), which is what both programs expect; this rounds
@@ -34,6 +35,9 @@ pub struct PlyOptions<'a> {
     /// `#F` labels (e.g. segment ids), written as an `int label` face property; values above
     /// `i32::MAX` are rejected.
     pub face_labels: Option<&'a [u32]>,
+    /// `#F` indices of each face in the mesh it was cut from, written as an `int face_id` face
+    /// property (the way back from a part to the input); values above `i32::MAX` are rejected.
+    pub face_ids: Option<&'a [u32]>,
 }
 
 impl<'a> PlyOptions<'a> {
@@ -58,6 +62,13 @@ impl<'a> PlyOptions<'a> {
         self
     }
 
+    /// Sets [`PlyOptions::face_ids`].
+    #[must_use]
+    pub fn with_face_ids(mut self, ids: &'a [u32]) -> Self {
+        self.face_ids = Some(ids);
+        self
+    }
+
     /// Checks the array lengths against the soup; the message names the array.
     fn check(&self, soup: &TriangleSoup) -> io::Result<()> {
         let check = |what: &str, len: Option<usize>, expected: usize| match len {
@@ -71,14 +82,17 @@ impl<'a> PlyOptions<'a> {
         check("vertex_colors", self.vertex_colors.map(<[_]>::len), nv)?;
         check("face_colors", self.face_colors.map(<[_]>::len), nf)?;
         check("face_labels", self.face_labels.map(<[_]>::len), nf)?;
-        if let Some(f) = self
-            .face_labels
-            .and_then(|l| l.iter().position(|&x| x > i32::MAX as u32))
-        {
-            return Err(io::Error::new(
-                io::ErrorKind::InvalidInput,
-                format!("face_labels[{f}] does not fit the PLY int property"),
-            ));
+        check("face_ids", self.face_ids.map(<[_]>::len), nf)?;
+        for (what, values) in [
+            ("face_labels", self.face_labels),
+            ("face_ids", self.face_ids),
+        ] {
+            if let Some(f) = values.and_then(|l| l.iter().position(|&x| x > i32::MAX as u32)) {
+                return Err(io::Error::new(
+                    io::ErrorKind::InvalidInput,
+                    format!("{what}[{f}] does not fit the PLY int property"),
+                ));
+            }
         }
         // Positions are written as f32 (what MeshLab and Blender read); a finite f64 beyond the
         // f32 range would become inf and the file could not be read back, so refuse it here.
@@ -123,6 +137,9 @@ pub fn write_ply<W: Write>(
     if options.face_labels.is_some() {
         header.push_str("property int label\n");
     }
+    if options.face_ids.is_some() {
+        header.push_str("property int face_id\n");
+    }
     header.push_str("end_header\n");
     writer.write_all(header.as_bytes())?;
 
@@ -157,6 +174,9 @@ pub fn write_ply<W: Write>(
         }
         if let Some(labels) = options.face_labels {
             record.extend_from_slice(&(labels[f] as i32).to_le_bytes());
+        }
+        if let Some(ids) = options.face_ids {
+            record.extend_from_slice(&(ids[f] as i32).to_le_bytes());
         }
         writer.write_all(&record)?;
     }

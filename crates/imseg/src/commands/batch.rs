@@ -43,6 +43,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+use imseg_halfedge::TriangleSoup;
 use imseg_halfedge::io::{Format, write_seg};
 use imseg_segment::labels::split_edge_connected;
 use imseg_segment::metrics::{Metrics, evaluate, evaluate_many};
@@ -51,7 +52,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs};
+use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs, PartsFormat};
 use crate::commands::eval::{METRIC_TITLES, cell, count_segments, metrics_json};
 use crate::commands::options::{band_config, check_proxy};
 use crate::commands::{mesh_failure, note, print_json, print_text};
@@ -59,6 +60,7 @@ use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::{Loaded, load};
 use crate::lock::{Lock, Refused};
 use crate::output::Guard;
+use crate::parts_out::PartsOutputs;
 
 /// The summary file in every output folder.
 const SUMMARY: &str = "summary.jsonl";
@@ -320,6 +322,9 @@ struct Context {
     config: SegmentConfig,
     /// Split predicted segments into face-connected pieces before scoring.
     component_split: bool,
+    /// `--parts`: one mesh per segment into `OUT/<model>/`, in this format (`None` inside:
+    /// the model's own).
+    parts: Option<Option<PartsFormat>>,
     /// The options that decide the results (`-k`, `--paper`, the band flags), stored in every
     /// `.json` so that resuming never mixes results of different settings.
     settings: String,
@@ -377,7 +382,7 @@ fn segment_model(
     model: &Model,
     ctx: &Context,
     line: &mut SummaryLine,
-) -> CmdResult<(Vec<u32>, serde_json::Value)> {
+) -> CmdResult<(Vec<u32>, serde_json::Value, TriangleSoup)> {
     let loaded = load(&model.path, &CleanArgs::default())?;
     check_proxy(&ctx.config.band, loaded.soup.n_vertices())?;
     line.vertices = Some(loaded.input_vertices);
@@ -441,7 +446,7 @@ fn segment_model(
         Some(evaluate_many(positions, triangles, &scored, &truths).map_err(eval_failure)?)
     };
     let report = model_report(model, ctx, &loaded, &result, &truths, &per_truth, line);
-    Ok((labels, report))
+    Ok((labels, report, loaded.input))
 }
 
 /// The per-model `.json` (without the summary line, added when the model is done).
@@ -508,9 +513,9 @@ fn process(model: &Model, ctx: &Context) -> Outcome {
     let done = catch_unwind(AssertUnwindSafe(|| segment_model(model, ctx, &mut line)));
     line.seconds = start.elapsed().as_secs_f64();
     let written = match done {
-        Ok(Ok((labels, mut report))) => {
+        Ok(Ok((labels, mut report, input))) => {
             report["summary"] = serde_json::to_value(&line).unwrap_or(serde_json::Value::Null);
-            write_outputs(model, ctx, &labels, &report)
+            write_outputs(model, ctx, &labels, &report, &input)
         }
         Ok(Err(f)) => Err(f),
         Err(panic) => {
@@ -540,11 +545,23 @@ fn write_outputs(
     ctx: &Context,
     labels: &[u32],
     report: &serde_json::Value,
+    input: &TriangleSoup,
 ) -> CmdResult {
     let guard = Guard::new(&[&model.path]);
     guard.write(&ctx.out.join(format!("{}.seg", model.name)), |w| {
         write_seg(w, labels)
     })?;
+    if let Some(format) = ctx.parts {
+        let dir = ctx.out.join(&model.name);
+        std::fs::create_dir_all(&dir)
+            .input_err(format!("cannot create folder {}", dir.display()))?;
+        let parts = PartsOutputs {
+            dir: Some(dir),
+            format,
+            ..PartsOutputs::default()
+        };
+        parts.write(&guard, &model.path, input, labels)?;
+    }
     let text = serde_json::to_string_pretty(report).runtime_err("cannot encode the report")?;
     // Renamed last: its presence marks the model as done.
     guard.write(&ctx.out.join(format!("{}.json", model.name)), |w| {
@@ -741,6 +758,7 @@ pub fn run(args: &BatchArgs) -> CmdResult {
         k,
         config,
         component_split: !args.no_component_split,
+        parts: args.parts.then_some(args.parts_format),
         settings: format!(
             "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}{}",
             k.name(),

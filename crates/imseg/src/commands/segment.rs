@@ -16,6 +16,7 @@ use crate::commands::{mesh_failure, note, print_json, print_text, weld_hint};
 use crate::failure::{Classify, CmdResult, input};
 use crate::load::{Loaded, load};
 use crate::output::Guard;
+use crate::parts_out::PartsOutputs;
 use crate::progress;
 use crate::render::{label_colors, palette};
 
@@ -39,6 +40,15 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     {
         guard.check(p)?;
     }
+    let parts = PartsOutputs {
+        dir: args.files.parts.clone(),
+        format: args.files.parts_format,
+        obj_groups: args.files.obj_groups.clone(),
+        glb: args.files.glb.clone(),
+        vertex_labels: args.files.vertex_labels.clone(),
+        index_map: args.files.index_map.clone(),
+    };
+    parts.check(&guard)?;
     if outputs.png.is_some() {
         check_picture(&args.picture)?;
     }
@@ -105,6 +115,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     if let Some(p) = &outputs.png {
         write_picture(&guard, p, &loaded.input, &input_labels[0], &args.picture)?;
     }
+    parts.write(&guard, &mesh_path, &loaded.input, &input_labels[0])?;
     let mut report = report(&result, &loaded, &input_labels);
     // A tolerance below what f64 arithmetic reaches is not refused: the solve does its best,
     // and both the report and stderr say that the tolerance was not met.

@@ -1,0 +1,217 @@
+//! The segmentation as files (`--parts`, `--obj-groups`, `--glb`, `--vertex-labels`,
+//! `--index-map`): each read back, by the project's readers and by an independent one, and the
+//! way back to the input checked face for face. Blender and MeshLab are not available here;
+//! the conventions they rely on (`g` group names, PLY property names) are what is tested.
+
+mod common;
+
+use common::{cat, imseg, run};
+use imseg_halfedge::io::{read_path, read_seg};
+
+/// Segments the cat with `-k 6` and the given extra arguments; returns the `.seg` labels.
+fn segment_cat(dir: &std::path::Path, extra: &[&std::ffi::OsStr]) -> Vec<u32> {
+    let seg = dir.join("cat.seg");
+    let (code, _, err) = run(imseg()
+        .arg("segment")
+        .arg(cat())
+        .args(["-k", "6", "--seg"])
+        .arg(&seg)
+        .args(extra));
+    assert_eq!(code, 0, "{err}");
+    read_seg(std::io::BufReader::new(std::fs::File::open(&seg).unwrap())).unwrap()
+}
+
+#[test]
+fn parts_index_maps_and_groups_give_the_input_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let parts = dir.path().join("parts");
+    std::fs::create_dir(&parts).unwrap();
+    let (groups, glb, map, vl) = (
+        dir.path().join("g.obj"),
+        dir.path().join("c.glb"),
+        dir.path().join("map.json"),
+        dir.path().join("v.txt"),
+    );
+    let labels = segment_cat(
+        dir.path(),
+        &[
+            "--parts".as_ref(),
+            parts.as_os_str(),
+            "--obj-groups".as_ref(),
+            groups.as_os_str(),
+            "--glb".as_ref(),
+            glb.as_os_str(),
+            "--index-map".as_ref(),
+            map.as_os_str(),
+            "--vertex-labels".as_ref(),
+            vl.as_os_str(),
+        ],
+    );
+    let input = read_path(&cat()).unwrap();
+    let mut distinct = labels.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    // The index map: every input face exactly once, each part face the input face's corners.
+    let map: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&map).unwrap()).unwrap();
+    let entries = map["parts"].as_array().unwrap();
+    assert_eq!(entries.len(), distinct.len());
+    let mut seen = vec![0u32; input.triangles.len()];
+    for e in entries {
+        let label = e["label"].as_u64().unwrap() as u32;
+        let file = std::path::PathBuf::from(e["file"].as_str().unwrap());
+        let part = read_path(&file).unwrap();
+        let faces: Vec<usize> = e["face_origin"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap() as usize)
+            .collect();
+        let verts: Vec<usize> = e["vertex_origin"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap() as usize)
+            .collect();
+        assert_eq!(part.triangles.len(), faces.len());
+        assert_eq!(part.positions.len(), verts.len());
+        for (t, &f) in part.triangles.iter().zip(&faces) {
+            seen[f] += 1;
+            assert_eq!(labels[f], label);
+            let back = t.map(|v| verts[v as usize] as u32);
+            assert_eq!(back, input.triangles[f], "face {f}");
+            for (&v, &o) in t.iter().zip(&back) {
+                assert_eq!(part.positions[v as usize], input.positions[o as usize]);
+            }
+        }
+    }
+    assert!(
+        seen.iter().all(|&n| n == 1),
+        "every input face in exactly one part"
+    );
+    // The summary names every file with its counts.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(parts.join("cat.parts.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["parts"].as_array().unwrap().len(), distinct.len());
+    // OBJ groups: one `g segment_<label>` per segment, all faces.
+    let text = std::fs::read_to_string(&groups).unwrap();
+    let names: Vec<String> = text
+        .lines()
+        .filter(|l| l.starts_with("g "))
+        .map(str::to_string)
+        .collect();
+    let want: Vec<String> = distinct.iter().map(|l| format!("g segment_{l}")).collect();
+    assert_eq!(names, want);
+    assert_eq!(
+        read_path(&groups).unwrap().triangles.len(),
+        input.triangles.len()
+    );
+    // GLB, read by the independent `gltf` crate: a node per segment.
+    let bytes = std::fs::read(&glb).unwrap();
+    let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
+    assert_eq!(gltf.nodes().count(), distinct.len());
+    for node in gltf.nodes() {
+        assert!(node.name().unwrap().starts_with("segment_"));
+    }
+    // Vertex labels: one per input vertex, each the label of one of its faces.
+    let per_vertex: Vec<i64> = std::fs::read_to_string(&vl)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect();
+    assert_eq!(per_vertex.len(), input.positions.len());
+    let mut around: Vec<Vec<i64>> = vec![Vec::new(); input.positions.len()];
+    for (t, &l) in input.triangles.iter().zip(&labels) {
+        for &v in t {
+            around[v as usize].push(i64::from(l));
+        }
+    }
+    for (v, (&l, ls)) in per_vertex.iter().zip(&around).enumerate() {
+        // The most common label of the vertex's faces, ties to the smallest.
+        let best = ls
+            .iter()
+            .map(|&x| (ls.iter().filter(|&&y| y == x).count(), -x))
+            .max()
+            .map_or(-1, |(_, x)| -x);
+        assert_eq!(l, best, "vertex {v}");
+    }
+}
+
+#[test]
+fn stl_and_ply_parts_hold_each_segment() {
+    let dir = tempfile::tempdir().unwrap();
+    for format in ["stl", "ply"] {
+        let parts = dir.path().join(format);
+        std::fs::create_dir(&parts).unwrap();
+        let labels = segment_cat(
+            dir.path(),
+            &[
+                "--parts".as_ref(),
+                parts.as_os_str(),
+                "--parts-format".as_ref(),
+                format.as_ref(),
+            ],
+        );
+        let mut distinct = labels.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        for l in distinct {
+            let path = parts.join(format!("cat.part-{l}.{format}"));
+            let want = labels.iter().filter(|&&x| x == l).count();
+            let bytes = std::fs::read(&path).unwrap();
+            if format == "stl" {
+                let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+                assert_eq!(n, want, "{}", path.display());
+            } else {
+                let head = String::from_utf8_lossy(&bytes[..400.min(bytes.len())]).into_owned();
+                assert!(head.contains("property int face_id"), "{head}");
+                assert_eq!(read_path(&path).unwrap().triangles.len(), want);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_missing_parts_folder_is_refused_before_the_solve() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, out, err) = run(imseg()
+        .arg("segment")
+        .arg(cat())
+        .arg("--parts")
+        .arg(dir.path().join("nope")));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("nope") && err.contains("not an existing folder"),
+        "{err}"
+    );
+    assert!(out.is_empty(), "nothing solved: {out}");
+}
+
+#[test]
+fn a_part_file_that_is_the_input_is_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("m.obj");
+    std::fs::copy(cat(), &mesh).unwrap();
+    let before = std::fs::read(&mesh).unwrap();
+    let parts = dir.path().join("parts");
+    std::fs::create_dir(&parts).unwrap();
+    // A part's file name is a link to the input.
+    std::os::unix::fs::symlink(&mesh, parts.join("m.part-0.obj")).unwrap();
+    let seg = dir.path().join("m.seg");
+    let (code, _, err) = run(imseg()
+        .arg("segment")
+        .arg(&mesh)
+        .args(["-k", "3", "--seg"])
+        .arg(&seg)
+        .arg("--parts")
+        .arg(&parts));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("it is an input"), "{err}");
+    assert_eq!(
+        std::fs::read(&mesh).unwrap(),
+        before,
+        "the input is untouched"
+    );
+    assert!(!seg.exists(), "all or nothing: no .seg either");
+}
