@@ -215,3 +215,56 @@ fn a_part_file_that_is_the_input_is_refused_and_nothing_is_written() {
     );
     assert!(!seg.exists(), "all or nothing: no .seg either");
 }
+
+#[test]
+fn glb_passes_the_khronos_validator() {
+    // `.ci/run` installs the validator from npm and names it in IMSEG_GLTF_VALIDATOR.
+    let Some(validator) = std::env::var_os("IMSEG_GLTF_VALIDATOR") else {
+        eprintln!("skipping: IMSEG_GLTF_VALIDATOR is not set (npm install gltf-validator)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("cat.glb");
+    let parts = dir.path().join("parts");
+    std::fs::create_dir(&parts).unwrap();
+    segment_cat(
+        dir.path(),
+        &[
+            "--glb".as_ref(),
+            glb.as_os_str(),
+            "--parts".as_ref(),
+            parts.as_os_str(),
+            "--parts-format".as_ref(),
+            "glb".as_ref(),
+        ],
+    );
+    let mut files = vec![glb];
+    for e in std::fs::read_dir(&parts).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "glb") {
+            files.push(p);
+        }
+    }
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scripts/validate_gltf.js"
+    );
+    let out = std::process::Command::new("node")
+        .arg(script)
+        .args(&files)
+        .env("IMSEG_GLTF_VALIDATOR", validator)
+        .output()
+        .expect("node runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(text.lines().count(), files.len(), "{text}");
+    for line in text.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(v["errors"], 0, "{line}");
+        assert_eq!(v["warnings"], 0, "{line}");
+    }
+}
