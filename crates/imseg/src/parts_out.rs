@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 
 use imseg_halfedge::TriangleSoup;
 use imseg_halfedge::io::{
-    PlyOptions, write_glb, write_obj, write_obj_groups, write_off, write_ply, write_stl,
+    Format, ObjAttributes, PlyOptions, read_obj_attributes_path, write_glb, write_obj,
+    write_obj_groups, write_obj_with_attributes, write_off, write_ply, write_stl,
 };
 use imseg_halfedge::parts::{Part, split_parts, vertex_labels};
 use serde_json::json;
@@ -84,8 +85,24 @@ impl PartsOutputs {
         let parts = split_parts(input, labels)
             .ok_or_else(|| crate::failure::input("the labels do not match the mesh's faces"))?;
         let colours = label_colors(&parts.iter().map(|p| p.label).collect::<Vec<_>>());
+        let attributes = obj_attributes(mesh_path, input)?;
         if let Some(p) = &self.obj_groups {
-            guard.write(p, |w| write_obj_groups(w, input, labels))?;
+            match &attributes {
+                Some(a) => {
+                    // Faces grouped by label (file order within a group), vertices as read.
+                    let mut order: Vec<u32> = (0..labels.len() as u32).collect();
+                    order.sort_by_key(|&f| (labels[f as usize], f));
+                    let grouped = TriangleSoup::new(
+                        input.positions.clone(),
+                        order.iter().map(|&f| input.triangles[f as usize]).collect(),
+                    );
+                    let groups: Vec<u32> = order.iter().map(|&f| labels[f as usize]).collect();
+                    guard.write(p, |w| {
+                        write_obj_with_attributes(w, &grouped, &order, &a.0, &a.1, Some(&groups))
+                    })?;
+                }
+                None => guard.write(p, |w| write_obj_groups(w, input, labels))?,
+            }
         }
         if let Some(p) = &self.glb {
             guard.write(p, |w| write_glb(w, &parts, &colours))?;
@@ -109,7 +126,17 @@ impl PartsOutputs {
             for (i, (part, colour)) in parts.iter().zip(&colours).enumerate() {
                 let path = dir.join(format!("{stem}.part-{}.{}", part.label, extension(format)));
                 guard.check(&path)?;
-                guard.write(&path, |w| write_part(w, part, *colour, format))?;
+                guard.write(&path, |w| match (&attributes, format) {
+                    (Some(a), PartsFormat::Obj) => write_obj_with_attributes(
+                        w,
+                        &part.mesh,
+                        &part.face_origin,
+                        &a.0,
+                        &a.1,
+                        None,
+                    ),
+                    _ => write_part(w, part, *colour, format),
+                })?;
                 files[i] = Some(path);
             }
             let summary = json!({
@@ -140,6 +167,31 @@ impl PartsOutputs {
         }
         Ok(())
     }
+}
+
+/// The texture coordinates, normals and materials of an OBJ input, with its material
+/// libraries as absolute paths (the parts are written elsewhere); `None` for other formats or
+/// an OBJ with none of them.
+fn obj_attributes(
+    mesh_path: &Path,
+    input: &TriangleSoup,
+) -> CmdResult<Option<(ObjAttributes, Vec<String>)>> {
+    if Format::from_path(mesh_path) != Some(Format::Obj) {
+        return Ok(None);
+    }
+    let a = read_obj_attributes_path(mesh_path)
+        .map_err(|e| crate::failure::Failure::Input(e.into()))?;
+    if a.is_empty() || a.corner_uv.len() != input.triangles.len() {
+        return Ok(None);
+    }
+    let folder = mesh_path.parent().unwrap_or(Path::new("."));
+    let folder = std::fs::canonicalize(folder).unwrap_or_else(|_| folder.to_path_buf());
+    let libs = a
+        .mtllibs
+        .iter()
+        .map(|l| folder.join(l).display().to_string())
+        .collect();
+    Ok(Some((a, libs)))
 }
 
 /// One part in the summary: label, counts, area, bounding box and file.

@@ -268,3 +268,107 @@ fn glb_passes_the_khronos_validator() {
         assert_eq!(v["warnings"], 0, "{line}");
     }
 }
+
+#[test]
+fn texture_coordinates_normals_and_materials_survive_per_corner() {
+    use imseg_halfedge::io::{NO_INDEX, read_obj_attributes_path};
+    let dir = tempfile::tempdir().unwrap();
+    // The cat with a texture coordinate of its own on every corner (seams everywhere, as after
+    // UV unwrapping), one normal, and two materials.
+    let cat_mesh = read_path(&cat()).unwrap();
+    let mut obj = String::from("mtllib cat.mtl\n");
+    for p in &cat_mesh.positions {
+        obj.push_str(&format!("v {:?} {:?} {:?}\n", p[0], p[1], p[2]));
+    }
+    obj.push_str("vn 0 0 1\n");
+    for (f, t) in cat_mesh.triangles.iter().enumerate() {
+        for (c, &v) in t.iter().enumerate() {
+            let p = cat_mesh.positions[v as usize];
+            obj.push_str(&format!("vt {:?} {:?}\n", p[0] + c as f64, p[1] + f as f64));
+        }
+    }
+    for (f, t) in cat_mesh.triangles.iter().enumerate() {
+        if f % 5000 == 0 {
+            obj.push_str(if f % 10000 == 0 {
+                "usemtl fur\n"
+            } else {
+                "usemtl spots\n"
+            });
+        }
+        let uv = 3 * f + 1;
+        obj.push_str(&format!(
+            "f {}/{}/1 {}/{}/1 {}/{}/1\n",
+            t[0] + 1,
+            uv,
+            t[1] + 1,
+            uv + 1,
+            t[2] + 1,
+            uv + 2
+        ));
+    }
+    let mesh = dir.path().join("cat.obj");
+    std::fs::write(&mesh, obj).unwrap();
+    std::fs::write(dir.path().join("cat.mtl"), "newmtl fur\nnewmtl spots\n").unwrap();
+    let input = read_obj_attributes_path(&mesh).unwrap();
+    let parts = dir.path().join("parts");
+    std::fs::create_dir(&parts).unwrap();
+    let (map, groups) = (dir.path().join("map.json"), dir.path().join("groups.obj"));
+    let (code, _, err) = run(imseg()
+        .arg("segment")
+        .arg(&mesh)
+        .args(["-k", "4", "--parts"])
+        .arg(&parts)
+        .arg("--index-map")
+        .arg(&map)
+        .arg("--obj-groups")
+        .arg(&groups));
+    assert_eq!(code, 0, "{err}");
+    let map: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&map).unwrap()).unwrap();
+    let mut covered = 0;
+    for e in map["parts"].as_array().unwrap() {
+        let file = std::path::PathBuf::from(e["file"].as_str().unwrap());
+        let text = std::fs::read_to_string(&file).unwrap();
+        assert!(
+            text.lines()
+                .any(|l| l.starts_with("mtllib ") && l.ends_with("cat.mtl"))
+        );
+        let part = read_obj_attributes_path(&file).unwrap();
+        let faces: Vec<usize> = e["face_origin"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap() as usize)
+            .collect();
+        for (i, &f) in faces.iter().enumerate() {
+            for c in 0..3 {
+                let (a, b) = (part.corner_uv[i][c], input.corner_uv[f][c]);
+                assert!(a != NO_INDEX && b != NO_INDEX);
+                assert_eq!(
+                    part.uvs[a as usize], input.uvs[b as usize],
+                    "face {f} corner {c}"
+                );
+                assert_eq!(
+                    part.normals[part.corner_normal[i][c] as usize],
+                    [0.0, 0.0, 1.0]
+                );
+            }
+            let (m, n) = (part.face_material[i], input.face_material[f]);
+            assert_eq!(
+                part.materials[m as usize], input.materials[n as usize],
+                "face {f}"
+            );
+        }
+        covered += faces.len();
+    }
+    assert_eq!(covered, input.corner_uv.len());
+    // The groups file: the same corners, grouped, with materials stated per group.
+    let g = read_obj_attributes_path(&groups).unwrap();
+    assert_eq!(g.corner_uv.len(), input.corner_uv.len());
+    assert_eq!(g.materials.len(), 2);
+    let text = std::fs::read_to_string(&groups).unwrap();
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("g segment_")).count(),
+        map["parts"].as_array().unwrap().len()
+    );
+}

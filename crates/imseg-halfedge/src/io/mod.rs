@@ -38,6 +38,7 @@ mod error;
 mod glb;
 mod inflate;
 mod obj;
+mod obj_attributes;
 mod obj_groups;
 mod off;
 mod ply;
@@ -54,6 +55,7 @@ pub use atomic::{Staged, stage, write_atomically};
 pub use error::{ReadError, WriteError};
 pub use glb::{MAX_FACE_ID, write_glb};
 pub use obj::{read_obj, write_obj};
+pub use obj_attributes::{NO_INDEX, ObjAttributes, read_obj_attributes, write_obj_with_attributes};
 pub use obj_groups::write_obj_groups;
 pub use off::{read_off, write_off};
 pub use ply::read_ply;
@@ -208,6 +210,19 @@ pub fn read_path_as(path: &Path, format: Option<Format>) -> Result<MeshFile, Rea
         })?;
         let (reader, size) = open(path)?;
         read_sized(reader, format, size)
+    };
+    inner().map_err(|e| e.in_file(path))
+}
+
+/// The texture coordinates, normals and materials of the OBJ file at `path` (optionally
+/// `.gz`), see [`read_obj_attributes`].
+///
+/// # Errors
+/// As [`read_obj_attributes`], wrapped in [`ReadError::InFile`] naming `path`.
+pub fn read_obj_attributes_path(path: &Path) -> Result<ObjAttributes, ReadError> {
+    let inner = || {
+        let (reader, _) = open(path)?;
+        read_obj_attributes(reader)
     };
     inner().map_err(|e| e.in_file(path))
 }

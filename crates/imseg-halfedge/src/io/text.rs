@@ -208,6 +208,12 @@ impl<'a> Tokens<'a> {
     pub(crate) fn new(line: &'a [u8]) -> Self {
         Self { rest: line }
     }
+
+    /// What is left of the line (for statements whose argument may hold spaces, such as a
+    /// material name).
+    pub(crate) fn rest(&self) -> &'a [u8] {
+        self.rest
+    }
 }
 
 impl<'a> Iterator for Tokens<'a> {
