@@ -47,7 +47,7 @@ fn glb_reads_back_with_an_independent_reader() {
     let parts = split_parts(&soup, &labels).unwrap();
     let colors = [[255, 0, 0], [0, 255, 0], [0, 0, 255]];
     let mut bytes = Vec::new();
-    write_glb(&mut bytes, &parts, &colors).unwrap();
+    write_glb(&mut bytes, &parts, &colors, None).unwrap();
     assert_eq!(bytes.len() % 4, 0);
     let gltf = gltf::Gltf::from_slice(&bytes).expect("a valid GLB");
     let blob = gltf.blob.as_deref().expect("a binary chunk");

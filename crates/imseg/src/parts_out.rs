@@ -8,8 +8,9 @@ use std::path::{Path, PathBuf};
 
 use imseg_halfedge::TriangleSoup;
 use imseg_halfedge::io::{
-    Format, ObjAttributes, PlyOptions, read_obj_attributes_path, write_glb, write_obj,
-    write_obj_groups, write_obj_with_attributes, write_off, write_ply, write_stl,
+    CornerData, Format, NO_INDEX, ObjAttributes, PlyAttributes, PlyOptions,
+    read_obj_attributes_path, read_ply_attributes_path, write_glb, write_obj, write_obj_groups,
+    write_obj_with_attributes, write_off, write_ply, write_stl,
 };
 use imseg_halfedge::parts::{Part, split_parts, vertex_labels};
 use serde_json::json;
@@ -85,7 +86,12 @@ impl PartsOutputs {
         let parts = split_parts(input, labels)
             .ok_or_else(|| crate::failure::input("the labels do not match the mesh's faces"))?;
         let colours = label_colors(&parts.iter().map(|p| p.label).collect::<Vec<_>>());
-        let attributes = obj_attributes(mesh_path, input)?;
+        let ply = ply_attributes(mesh_path, input)?;
+        // Per-vertex PLY attributes become per-corner OBJ ones (each corner its vertex's).
+        let attributes = match &ply {
+            Some(p) => Some((corner_attributes(p, input), Vec::new())),
+            None => obj_attributes(mesh_path, input)?,
+        };
         if let Some(p) = &self.obj_groups {
             match &attributes {
                 Some(a) => {
@@ -105,7 +111,11 @@ impl PartsOutputs {
             }
         }
         if let Some(p) = &self.glb {
-            guard.write(p, |w| write_glb(w, &parts, &colours))?;
+            let corners: Vec<CornerData> = parts
+                .iter()
+                .map(|p| corner_data(p, attributes.as_ref().map(|a| &a.0), ply.as_ref()))
+                .collect();
+            guard.write(p, |w| write_glb(w, &parts, &colours, Some(&corners)))?;
         }
         if let Some(p) = &self.vertex_labels {
             let per_vertex = vertex_labels(input.positions.len(), &input.triangles, labels);
@@ -135,13 +145,28 @@ impl PartsOutputs {
                         &a.1,
                         None,
                     ),
-                    _ => write_part(w, part, *colour, format),
+                    (_, PartsFormat::Glb) => {
+                        let c = corner_data(part, attributes.as_ref().map(|a| &a.0), ply.as_ref());
+                        write_glb(w, std::slice::from_ref(part), &[*colour], Some(&[c]))
+                    }
+                    _ => write_part(w, part, *colour, format, ply.as_ref()),
                 })?;
                 files[i] = Some(path);
             }
             let summary = json!({
                 "mesh": mesh_path.display().to_string(),
                 "format": extension(format),
+                // What the parts carry of the input besides positions. They are cut from the
+                // mesh as read, so cleaning and welding (which only the solve sees) change none
+                // of it.
+                "attributes": {
+                    "texture_coordinates": attributes.as_ref().is_some_and(|a| !a.0.uvs.is_empty()),
+                    "normals": attributes.as_ref().is_some_and(|a| !a.0.normals.is_empty()),
+                    "materials": attributes.as_ref().map_or(Vec::new(), |a| a.0.materials.clone()),
+                    "material_libraries": attributes.as_ref().map_or(Vec::new(), |a| a.1.clone()),
+                    "vertex_colors": ply.as_ref().is_some_and(|p| p.colors.is_some()),
+                    "from": "the mesh as read (cleaning and welding do not touch them)",
+                },
                 "parts": parts.iter().zip(&files).map(|(p, f)| part_json(p, f.as_deref())).collect::<Vec<_>>(),
             });
             let path = dir.join(format!("{stem}.parts.json"));
@@ -194,6 +219,99 @@ fn obj_attributes(
     Ok(Some((a, libs)))
 }
 
+/// The input's attributes on the corners of a part, for the GLB (a corner without a value in
+/// a table that has some gets zeros: glTF wants every vertex to have every attribute).
+fn corner_data(part: &Part, a: Option<&ObjAttributes>, ply: Option<&PlyAttributes>) -> CornerData {
+    let per_corner = |table: &[[u32; 3]], n: usize| -> Option<Vec<u32>> {
+        (n > 0).then(|| {
+            part.face_origin
+                .iter()
+                .flat_map(|&f| table[f as usize])
+                .collect()
+        })
+    };
+    let uvs = a.and_then(|a| {
+        per_corner(&a.corner_uv, a.uvs.len()).map(|idx| {
+            idx.iter()
+                .map(|&i| {
+                    a.uvs
+                        .get(i as usize)
+                        .map_or([0.0; 2], |t| t.map(|x| x as f32))
+                })
+                .collect()
+        })
+    });
+    let normals = a.and_then(|a| {
+        per_corner(&a.corner_normal, a.normals.len()).map(|idx| {
+            idx.iter()
+                .map(|&i| {
+                    a.normals
+                        .get(i as usize)
+                        .map_or([0.0; 3], |n| n.map(|x| x as f32))
+                })
+                .collect()
+        })
+    });
+    let colors = ply.and_then(|p| p.colors.as_ref()).map(|c| {
+        part.mesh
+            .triangles
+            .iter()
+            .flat_map(|t| t.map(|v| c[part.vertex_origin[v as usize] as usize]))
+            .collect()
+    });
+    CornerData {
+        uvs,
+        normals,
+        colors,
+    }
+}
+
+/// The values of the part's vertices, by their input index.
+fn pick<T: Copy>(values: &Option<Vec<T>>, origin: &[u32]) -> Option<Vec<T>> {
+    values
+        .as_ref()
+        .map(|v| origin.iter().map(|&o| v[o as usize]).collect())
+}
+
+/// The per-vertex attributes of a PLY input, or `None` for other formats or a PLY without any.
+fn ply_attributes(mesh_path: &Path, input: &TriangleSoup) -> CmdResult<Option<PlyAttributes>> {
+    if Format::from_path(mesh_path) != Some(Format::Ply) {
+        return Ok(None);
+    }
+    let a = read_ply_attributes_path(mesh_path)
+        .map_err(|e| crate::failure::Failure::Input(e.into()))?;
+    let fits = |n: Option<usize>| n.is_none_or(|n| n == input.positions.len());
+    if a.is_empty()
+        || !fits(a.colors.as_ref().map(Vec::len))
+        || !fits(a.normals.as_ref().map(Vec::len))
+        || !fits(a.uvs.as_ref().map(Vec::len))
+    {
+        return Ok(None);
+    }
+    Ok(Some(a))
+}
+
+/// PLY's per-vertex normals and texture coordinates as OBJ's per-corner tables (a corner takes
+/// its vertex's values; colours have no OBJ form).
+fn corner_attributes(a: &PlyAttributes, input: &TriangleSoup) -> ObjAttributes {
+    let corners = |present: bool| -> Vec<[u32; 3]> {
+        input
+            .triangles
+            .iter()
+            .map(|t| if present { *t } else { [NO_INDEX; 3] })
+            .collect()
+    };
+    ObjAttributes {
+        uvs: a.uvs.clone().unwrap_or_default(),
+        normals: a.normals.clone().unwrap_or_default(),
+        corner_uv: corners(a.uvs.is_some()),
+        corner_normal: corners(a.normals.is_some()),
+        materials: Vec::new(),
+        face_material: vec![NO_INDEX; input.triangles.len()],
+        mtllibs: Vec::new(),
+    }
+}
+
 /// One part in the summary: label, counts, area, bounding box and file.
 fn part_json(p: &Part, file: Option<&Path>) -> serde_json::Value {
     let s = p.stats();
@@ -208,13 +326,15 @@ fn part_json(p: &Part, file: Option<&Path>) -> serde_json::Value {
     })
 }
 
-/// Writes one part: PLY with its colour and a `face_id` property (its faces' input indices),
-/// the other formats as plain meshes (the index map gives their way back).
+/// Writes one part: PLY with its colour, a `face_id` property (its faces' input indices) and
+/// the input's per-vertex colours, normals and texture coordinates when it is a PLY that has
+/// them; the other formats as plain meshes (the index map gives their way back).
 fn write_part(
     w: &mut dyn Write,
     part: &Part,
     colour: [u8; 3],
     format: PartsFormat,
+    ply: Option<&PlyAttributes>,
 ) -> std::io::Result<()> {
     match format {
         PartsFormat::Obj => write_obj(w, &part.mesh),
@@ -222,12 +342,29 @@ fn write_part(
         PartsFormat::Stl => write_stl(w, &part.mesh),
         PartsFormat::Ply => {
             let colours = vec![colour; part.mesh.triangles.len()];
-            let options = PlyOptions::default()
+            let (vc, vn, vt) = match ply {
+                Some(a) => (
+                    pick(&a.colors, &part.vertex_origin),
+                    pick(&a.normals, &part.vertex_origin),
+                    pick(&a.uvs, &part.vertex_origin),
+                ),
+                None => (None, None, None),
+            };
+            let mut options = PlyOptions::default()
                 .with_face_colors(&colours)
                 .with_face_ids(&part.face_origin);
+            if let Some(c) = &vc {
+                options = options.with_vertex_colors(c);
+            }
+            if let Some(n) = &vn {
+                options = options.with_vertex_normals(n);
+            }
+            if let Some(t) = &vt {
+                options = options.with_vertex_uvs(t);
+            }
             write_ply(w, &part.mesh, &options)
         }
-        PartsFormat::Glb => write_glb(w, std::slice::from_ref(part), &[colour]),
+        PartsFormat::Glb => write_glb(w, std::slice::from_ref(part), &[colour], None),
     }
 }
 

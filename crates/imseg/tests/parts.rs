@@ -313,6 +313,7 @@ fn texture_coordinates_normals_and_materials_survive_per_corner() {
     let parts = dir.path().join("parts");
     std::fs::create_dir(&parts).unwrap();
     let (map, groups) = (dir.path().join("map.json"), dir.path().join("groups.obj"));
+    let glb = dir.path().join("cat.glb");
     let (code, _, err) = run(imseg()
         .arg("segment")
         .arg(&mesh)
@@ -321,8 +322,34 @@ fn texture_coordinates_normals_and_materials_survive_per_corner() {
         .arg("--index-map")
         .arg(&map)
         .arg("--obj-groups")
-        .arg(&groups));
+        .arg(&groups)
+        .arg("--glb")
+        .arg(&glb));
     assert_eq!(code, 0, "{err}");
+    // The GLB carries the corners' texture coordinates and normals, with _FACE_ID the way back.
+    let bytes = std::fs::read(&glb).unwrap();
+    let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
+    let blob = gltf.blob.as_deref().unwrap();
+    for mesh in gltf.meshes() {
+        let prim = mesh.primitives().next().unwrap();
+        let reader = prim.reader(|_| Some(blob));
+        let uvs: Vec<[f32; 2]> = reader.read_tex_coords(0).unwrap().into_f32().collect();
+        let normals: Vec<[f32; 3]> = reader.read_normals().unwrap().collect();
+        let (_, acc) = prim
+            .attributes()
+            .find(|(s, _)| *s == gltf::Semantic::Extras("FACE_ID".into()))
+            .unwrap();
+        let start = acc.view().unwrap().offset() + acc.offset();
+        let ids: Vec<usize> = blob[start..start + 4 * acc.count()]
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().unwrap()) as usize)
+            .collect();
+        for (k, &f) in ids.iter().enumerate() {
+            let want = input.uvs[input.corner_uv[f][k % 3] as usize].map(|x| x as f32);
+            assert_eq!(uvs[k], want, "face {f}");
+            assert_eq!(normals[k], [0.0, 0.0, 1.0]);
+        }
+    }
     let map: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&map).unwrap()).unwrap();
     let mut covered = 0;
@@ -371,4 +398,83 @@ fn texture_coordinates_normals_and_materials_survive_per_corner() {
         text.lines().filter(|l| l.starts_with("g segment_")).count(),
         map["parts"].as_array().unwrap().len()
     );
+}
+
+#[test]
+fn ply_vertex_colours_normals_and_uvs_survive_into_ply_and_obj_parts() {
+    use imseg_halfedge::io::read_ply_attributes_path;
+    let dir = tempfile::tempdir().unwrap();
+    let cat_mesh = read_path(&cat()).unwrap();
+    let n = cat_mesh.positions.len();
+    let mut ply = format!(
+        "ply\nformat ascii 1.0\nelement vertex {n}\nproperty float x\nproperty float y\nproperty float z\n\
+         property float nx\nproperty float ny\nproperty float nz\nproperty float s\nproperty float t\n\
+         property uchar red\nproperty uchar green\nproperty uchar blue\nelement face {}\n\
+         property list uchar int vertex_indices\nend_header\n",
+        cat_mesh.triangles.len()
+    );
+    for (v, p) in cat_mesh.positions.iter().enumerate() {
+        ply.push_str(&format!(
+            "{} {} {} 0 0 1 {} {} {} {} {}\n",
+            p[0] as f32,
+            p[1] as f32,
+            p[2] as f32,
+            (v % 100) as f32 / 100.0,
+            (v / 100) as f32 / 100.0,
+            v % 256,
+            (v / 256) % 256,
+            7
+        ));
+    }
+    for t in &cat_mesh.triangles {
+        ply.push_str(&format!("3 {} {} {}\n", t[0], t[1], t[2]));
+    }
+    let mesh = dir.path().join("cat.ply");
+    std::fs::write(&mesh, ply).unwrap();
+    let input = read_ply_attributes_path(&mesh).unwrap();
+    let (input_uvs, input_colors) = (input.uvs.clone().unwrap(), input.colors.clone().unwrap());
+    for format in ["ply", "obj"] {
+        let parts = dir.path().join(format);
+        std::fs::create_dir(&parts).unwrap();
+        let map = dir.path().join(format!("{format}.json"));
+        let (code, _, err) = run(imseg()
+            .arg("segment")
+            .arg(&mesh)
+            .args(["-k", "3", "--parts-format", format, "--parts"])
+            .arg(&parts)
+            .arg("--index-map")
+            .arg(&map));
+        assert_eq!(code, 0, "{err}");
+        let map: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&map).unwrap()).unwrap();
+        for e in map["parts"].as_array().unwrap() {
+            let file = std::path::PathBuf::from(e["file"].as_str().unwrap());
+            let origin: Vec<usize> = e["vertex_origin"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_u64().unwrap() as usize)
+                .collect();
+            if format == "ply" {
+                let a = read_ply_attributes_path(&file).unwrap();
+                let (uvs, colors) = (a.uvs.unwrap(), a.colors.unwrap());
+                assert_eq!(a.normals.unwrap()[0], [0.0, 0.0, 1.0]);
+                for (v, &o) in origin.iter().enumerate() {
+                    assert_eq!(colors[v], input_colors[o], "vertex {o}");
+                    // PLY stores them as float.
+                    let want = input_uvs[o].map(|x| f64::from(x as f32));
+                    assert_eq!(uvs[v], want, "vertex {o}");
+                }
+            } else {
+                let a = imseg_halfedge::io::read_obj_attributes_path(&file).unwrap();
+                let part = read_path(&file).unwrap();
+                for (t, uv) in part.triangles.iter().zip(&a.corner_uv) {
+                    for c in 0..3 {
+                        let o = origin[t[c] as usize];
+                        assert_eq!(a.uvs[uv[c] as usize], input_uvs[o], "vertex {o}");
+                    }
+                }
+            }
+        }
+    }
 }

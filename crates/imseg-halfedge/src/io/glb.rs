@@ -19,17 +19,37 @@ use crate::parts::Part;
 /// Largest face index `_FACE_ID` (a `f32`) holds exactly.
 pub const MAX_FACE_ID: u32 = 1 << 24;
 
+/// Optional per-corner data of one part for [`write_glb`]: three entries per triangle, in
+/// the part's triangle order (glTF's `TEXCOORD_0`, `NORMAL`, `COLOR_0`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CornerData {
+    /// Texture coordinates.
+    pub uvs: Option<Vec<[f32; 2]>>,
+    /// Normals (written normalized).
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// sRGB colours.
+    pub colors: Option<Vec<[u8; 3]>>,
+}
+
 /// Writes `parts` as one GLB: node `segment_<label>` per part with the part's statistics in
 /// its `extras`, `POSITION` and `_FACE_ID` attributes, and a material whose base colour is
 /// `colors[i]` (sRGB bytes) for part i.
 ///
+/// `corners`, when given, has one [`CornerData`] per part with the input's texture
+/// coordinates, normals and colours carried over.
+///
 /// # Errors
-/// The writer's errors; `InvalidInput` when `colors` does not have one colour per part, a
-/// coordinate is outside the `f32` range, a face index is at least [`MAX_FACE_ID`], or the file
-/// would exceed the 4 GiB a GLB can hold.
-pub fn write_glb<W: Write>(mut writer: W, parts: &[Part], colors: &[[u8; 3]]) -> io::Result<()> {
+/// The writer's errors; `InvalidInput` when `colors` (or `corners`) does not have one entry per
+/// part or a corner table one entry per corner, a coordinate is outside the `f32` range, a face
+/// index is at least [`MAX_FACE_ID`], or the file would exceed the 4 GiB a GLB can hold.
+pub fn write_glb<W: Write>(
+    mut writer: W,
+    parts: &[Part],
+    colors: &[[u8; 3]],
+    corners: Option<&[CornerData]>,
+) -> io::Result<()> {
     let invalid = |m: String| io::Error::new(io::ErrorKind::InvalidInput, m);
-    if colors.len() != parts.len() {
+    if colors.len() != parts.len() || corners.is_some_and(|c| c.len() != parts.len()) {
         return Err(invalid(format!(
             "{} colours for {} parts",
             colors.len(),
@@ -46,8 +66,20 @@ pub fn write_glb<W: Write>(mut writer: W, parts: &[Part], colors: &[[u8; 3]]) ->
     let mut bin: Vec<u8> = Vec::new();
     let buffer = json::Index::<json::Buffer>::new(0);
     let mut nodes = Vec::with_capacity(parts.len());
-    for (part, rgb) in parts.iter().zip(colors) {
+    for (i_part, (part, rgb)) in parts.iter().zip(colors).enumerate() {
         let n_corners = part.mesh.triangles.len() * 3;
+        let extra = corners.map(|c| &c[i_part]);
+        let sizes_ok = extra.is_none_or(|c| {
+            c.uvs.as_ref().is_none_or(|v| v.len() == n_corners)
+                && c.normals.as_ref().is_none_or(|v| v.len() == n_corners)
+                && c.colors.as_ref().is_none_or(|v| v.len() == n_corners)
+        });
+        if !sizes_ok {
+            return Err(invalid(format!(
+                "part {}: a corner table does not have {n_corners} entries",
+                part.label
+            )));
+        }
         let mut min = [f32::INFINITY; 3];
         let mut max = [f32::NEG_INFINITY; 3];
         // Positions, corner by corner.
@@ -120,6 +152,92 @@ pub fn write_glb<W: Write>(mut writer: W, parts: &[Part], colors: &[[u8; 3]]) ->
             Some((min, max)),
         );
         let ids = accessor(&mut root, ids_view, json::accessor::Type::Scalar, None);
+        // Carried attributes, each in a view of its own after the ids.
+        let mut carried: Vec<(json::mesh::Semantic, json::Index<json::Accessor>)> = Vec::new();
+        if let Some(c) = extra {
+            let mut add = |root: &mut json::Root,
+                           bin: &mut Vec<u8>,
+                           semantic,
+                           type_,
+                           component,
+                           normalized: bool,
+                           bytes: Vec<u8>| {
+                let offset = bin.len();
+                bin.extend_from_slice(&bytes);
+                while bin.len() % 4 != 0 {
+                    bin.push(0);
+                }
+                let v = view(root, offset, bytes.len());
+                let a = root.push(json::Accessor {
+                    buffer_view: Some(v),
+                    byte_offset: Some(USize64(0)),
+                    count: USize64::from(n_corners),
+                    component_type: Valid(json::accessor::GenericComponentType(component)),
+                    extensions: Default::default(),
+                    extras: Default::default(),
+                    type_: Valid(type_),
+                    min: None,
+                    max: None,
+                    name: None,
+                    normalized,
+                    sparse: None,
+                });
+                carried.push((semantic, a));
+            };
+            use json::accessor::{ComponentType as C, Type as T};
+            if let Some(uvs) = &c.uvs {
+                let bytes = uvs.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
+                add(
+                    &mut root,
+                    &mut bin,
+                    json::mesh::Semantic::TexCoords(0),
+                    T::Vec2,
+                    C::F32,
+                    false,
+                    bytes,
+                );
+            }
+            if let Some(normals) = &c.normals {
+                let bytes = normals
+                    .iter()
+                    .flat_map(|n| {
+                        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                        let n = if len > 0.0 {
+                            n.map(|x| x / len)
+                        } else {
+                            [0.0, 0.0, 1.0]
+                        };
+                        n.into_iter().flat_map(f32::to_le_bytes)
+                    })
+                    .collect();
+                add(
+                    &mut root,
+                    &mut bin,
+                    json::mesh::Semantic::Normals,
+                    T::Vec3,
+                    C::F32,
+                    false,
+                    bytes,
+                );
+            }
+            if let Some(colors) = &c.colors {
+                // glTF's vertex colours are linear.
+                let bytes = colors
+                    .iter()
+                    .flat_map(|c| c.map(srgb_to_linear))
+                    .flat_map(f32::to_le_bytes)
+                    .collect();
+                add(
+                    &mut root,
+                    &mut bin,
+                    json::mesh::Semantic::Colors(0),
+                    T::Vec3,
+                    C::F32,
+                    false,
+                    bytes,
+                );
+            }
+        }
         let material = root.push(json::Material {
             pbr_metallic_roughness: json::material::PbrMetallicRoughness {
                 base_color_factor: json::material::PbrBaseColorFactor([
@@ -137,6 +255,9 @@ pub fn write_glb<W: Write>(mut writer: W, parts: &[Part], colors: &[[u8; 3]]) ->
         let mut attributes = BTreeMap::new();
         attributes.insert(Valid(json::mesh::Semantic::Positions), positions);
         attributes.insert(Valid(json::mesh::Semantic::Extras("FACE_ID".into())), ids);
+        for (semantic, a) in carried {
+            attributes.insert(Valid(semantic), a);
+        }
         let mesh = root.push(json::Mesh {
             extensions: Default::default(),
             extras: Default::default(),

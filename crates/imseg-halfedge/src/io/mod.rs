@@ -53,12 +53,12 @@ use std::path::Path;
 
 pub use atomic::{Staged, stage, write_atomically};
 pub use error::{ReadError, WriteError};
-pub use glb::{MAX_FACE_ID, write_glb};
+pub use glb::{CornerData, MAX_FACE_ID, write_glb};
 pub use obj::{read_obj, write_obj};
 pub use obj_attributes::{NO_INDEX, ObjAttributes, read_obj_attributes, write_obj_with_attributes};
 pub use obj_groups::write_obj_groups;
 pub use off::{read_off, write_off};
-pub use ply::read_ply;
+pub use ply::{PlyAttributes, read_ply, read_ply_attributes};
 pub use ply_write::{PlyOptions, write_ply};
 pub use seg::{read_seg, write_seg};
 pub use stl::write_stl;
@@ -223,6 +223,19 @@ pub fn read_obj_attributes_path(path: &Path) -> Result<ObjAttributes, ReadError>
     let inner = || {
         let (reader, _) = open(path)?;
         read_obj_attributes(reader)
+    };
+    inner().map_err(|e| e.in_file(path))
+}
+
+/// The per-vertex colours, normals and texture coordinates of the PLY file at `path`
+/// (optionally `.gz`), see [`read_ply_attributes`].
+///
+/// # Errors
+/// As [`read_ply_attributes`], wrapped in [`ReadError::InFile`] naming `path`.
+pub fn read_ply_attributes_path(path: &Path) -> Result<PlyAttributes, ReadError> {
+    let inner = || {
+        let (reader, _) = open(path)?;
+        read_ply_attributes(reader)
     };
     inner().map_err(|e| e.in_file(path))
 }

@@ -843,3 +843,142 @@ mod tests {
         assert_eq!(t.last(), Some(&[6, 7, 8]));
     }
 }
+
+/// Per-vertex colours, normals and texture coordinates of a PLY file (the `vertex`
+/// element's `red green blue`, `nx ny nz`, and `s t`, `u v` or `texture_u texture_v`
+/// properties), when present; see [`read_ply_attributes`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlyAttributes {
+    /// `red green blue`, as bytes (other integer or float types converted to 0..=255).
+    pub colors: Option<Vec<[u8; 3]>>,
+    /// `nx ny nz`.
+    pub normals: Option<Vec<[f64; 3]>>,
+    /// `s t`, `u v` or `texture_u texture_v`.
+    pub uvs: Option<Vec<[f64; 2]>>,
+}
+
+impl PlyAttributes {
+    /// Whether the file has none of them.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.colors.is_none() && self.normals.is_none() && self.uvs.is_none()
+    }
+}
+
+/// Reads the per-vertex attributes of a PLY file: a second pass over the same bytes as
+/// [`read_ply`], one entry per vertex in file order. Only the element named `vertex` is read
+/// (it must come first, as in every PLY writer's output; otherwise nothing is returned).
+///
+/// # Errors
+/// As [`read_ply`] for the header and the vertex records.
+pub fn read_ply_attributes<R: BufRead>(reader: R) -> Result<PlyAttributes, ReadError> {
+    let mut lines = LineReader::new(reader);
+    let header = read_header(&mut lines)?;
+    let offset = lines.consumed();
+    let header_lines = lines.line();
+    let Some(el) = header.elements.first().filter(|e| e.name == "vertex") else {
+        return Ok(PlyAttributes::default());
+    };
+    let find = |names: &[&str]| -> Option<Vec<usize>> {
+        names
+            .iter()
+            .map(|n| {
+                el.props
+                    .iter()
+                    .position(|p| matches!(p, Property::Scalar { .. }) && p.name() == n.as_bytes())
+            })
+            .collect()
+    };
+    let colors = find(&["red", "green", "blue"]);
+    let normals = find(&["nx", "ny", "nz"]);
+    let uvs = find(&["s", "t"])
+        .or_else(|| find(&["u", "v"]))
+        .or_else(|| find(&["texture_u", "texture_v"]));
+    if colors.is_none() && normals.is_none() && uvs.is_none() {
+        return Ok(PlyAttributes::default());
+    }
+    let n = usize::try_from(el.count).unwrap_or(usize::MAX);
+    // Every scalar of every vertex, as f64, then picked apart.
+    let mut values: Vec<f64> = Vec::with_capacity(n.min(1 << 16) * el.props.len());
+    let n_props = el.props.len();
+    let truncated = |found: u64, offset: Option<u64>| ReadError::Truncated {
+        what: "vertices".into(),
+        expected: el.count,
+        found,
+        offset,
+    };
+    match header.encoding {
+        Encoding::Ascii => {
+            let mut tokens = AsciiTokens {
+                reader: lines.into_inner(),
+                buf: Vec::new(),
+                pos: 0,
+                line: header_lines,
+            };
+            for v in 0..el.count {
+                for _ in 0..n_props {
+                    let Some((line, token)) = tokens.next()? else {
+                        return Err(truncated(v, None));
+                    };
+                    values.push(super::text::parse_f64(token, line, "a vertex property")?);
+                }
+            }
+        }
+        Encoding::Binary { big } => {
+            let Some(stride) = el.fixed_stride() else {
+                return Ok(PlyAttributes::default()); // a list among vertex properties
+            };
+            let mut bin = Binary {
+                reader: lines.into_inner(),
+                offset,
+                big,
+            };
+            let mut record = vec![0u8; stride];
+            for v in 0..el.count {
+                bin.read(&mut record).map_err(|e| {
+                    if e.kind() == io::ErrorKind::UnexpectedEof {
+                        truncated(v, Some(bin.offset))
+                    } else {
+                        ReadError::Io { error: e }
+                    }
+                })?;
+                let mut at = 0;
+                for p in &el.props {
+                    if let Property::Scalar { ty, .. } = p {
+                        values.push(ty.decode_f64(&record[at..at + ty.size()], big));
+                        at += ty.size();
+                    }
+                }
+            }
+        }
+    }
+    let column = |i: usize| values.iter().skip(i).step_by(n_props).copied();
+    let byte = |x: f64, ty: Scalar| -> u8 {
+        let x = if ty.is_integer() { x } else { x * 255.0 };
+        x.round().clamp(0.0, 255.0) as u8
+    };
+    let ty_of = |i: usize| match el.props[i] {
+        Property::Scalar { ty, .. } => ty,
+        Property::List { item, .. } => item,
+    };
+    Ok(PlyAttributes {
+        colors: colors.map(|c| {
+            let cols: Vec<Vec<f64>> = c.iter().map(|&i| column(i).collect()).collect();
+            (0..cols[0].len())
+                .map(|v| [0, 1, 2].map(|k| byte(cols[k][v], ty_of(c[k]))))
+                .collect()
+        }),
+        normals: normals.map(|c| {
+            let cols: Vec<Vec<f64>> = c.iter().map(|&i| column(i).collect()).collect();
+            (0..cols[0].len())
+                .map(|v| [cols[0][v], cols[1][v], cols[2][v]])
+                .collect()
+        }),
+        uvs: uvs.map(|c| {
+            let cols: Vec<Vec<f64>> = c.iter().map(|&i| column(i).collect()).collect();
+            (0..cols[0].len())
+                .map(|v| [cols[0][v], cols[1][v]])
+                .collect()
+        }),
+    })
+}

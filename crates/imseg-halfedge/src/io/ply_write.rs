@@ -6,6 +6,8 @@
 //! format binary_little_endian 1.0
 //! element vertex N
 //! property float x / y / z
+//! [property float nx / ny / nz]
+//! [property float s / t]
 //! [property uchar red / green / blue]
 //! element face M
 //! property list uchar int vertex_indices
@@ -30,6 +32,10 @@ use crate::TriangleSoup;
 pub struct PlyOptions<'a> {
     /// `#V` RGB colours, written as `uchar red green blue` vertex properties.
     pub vertex_colors: Option<&'a [[u8; 3]]>,
+    /// `#V` normals, written as `float nx ny nz` vertex properties.
+    pub vertex_normals: Option<&'a [[f64; 3]]>,
+    /// `#V` texture coordinates, written as `float s t` vertex properties.
+    pub vertex_uvs: Option<&'a [[f64; 2]]>,
     /// `#F` RGB colours, written as `uchar red green blue` face properties.
     pub face_colors: Option<&'a [[u8; 3]]>,
     /// `#F` labels (e.g. segment ids), written as an `int label` face property; values above
@@ -45,6 +51,20 @@ impl<'a> PlyOptions<'a> {
     #[must_use]
     pub fn with_vertex_colors(mut self, colors: &'a [[u8; 3]]) -> Self {
         self.vertex_colors = Some(colors);
+        self
+    }
+
+    /// Sets [`PlyOptions::vertex_normals`].
+    #[must_use]
+    pub fn with_vertex_normals(mut self, normals: &'a [[f64; 3]]) -> Self {
+        self.vertex_normals = Some(normals);
+        self
+    }
+
+    /// Sets [`PlyOptions::vertex_uvs`].
+    #[must_use]
+    pub fn with_vertex_uvs(mut self, uvs: &'a [[f64; 2]]) -> Self {
+        self.vertex_uvs = Some(uvs);
         self
     }
 
@@ -80,6 +100,8 @@ impl<'a> PlyOptions<'a> {
         };
         let (nv, nf) = (soup.positions.len(), soup.triangles.len());
         check("vertex_colors", self.vertex_colors.map(<[_]>::len), nv)?;
+        check("vertex_normals", self.vertex_normals.map(<[_]>::len), nv)?;
+        check("vertex_uvs", self.vertex_uvs.map(<[_]>::len), nv)?;
         check("face_colors", self.face_colors.map(<[_]>::len), nf)?;
         check("face_labels", self.face_labels.map(<[_]>::len), nf)?;
         check("face_ids", self.face_ids.map(<[_]>::len), nf)?;
@@ -126,6 +148,12 @@ pub fn write_ply<W: Write>(
     header.push_str(&format!("element vertex {}\n", soup.positions.len()));
     header.push_str("property float x\nproperty float y\nproperty float z\n");
     let rgb = "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    if options.vertex_normals.is_some() {
+        header.push_str("property float nx\nproperty float ny\nproperty float nz\n");
+    }
+    if options.vertex_uvs.is_some() {
+        header.push_str("property float s\nproperty float t\n");
+    }
     if options.vertex_colors.is_some() {
         header.push_str(rgb);
     }
@@ -149,6 +177,16 @@ pub fn write_ply<W: Write>(
         record.clear();
         for c in p {
             record.extend_from_slice(&(*c as f32).to_le_bytes());
+        }
+        if let Some(normals) = options.vertex_normals {
+            for c in normals[v] {
+                record.extend_from_slice(&(c as f32).to_le_bytes());
+            }
+        }
+        if let Some(uvs) = options.vertex_uvs {
+            for c in uvs[v] {
+                record.extend_from_slice(&(c as f32).to_le_bytes());
+            }
         }
         if let Some(colors) = options.vertex_colors {
             record.extend_from_slice(&colors[v]);
