@@ -216,7 +216,7 @@ pub struct PictureArgs {
 /// `imseg render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The mesh: .obj, .off or .ply, optionally .gz.
+    /// The mesh: .obj, .off, .ply or .stl, optionally .gz.
     pub mesh: PathBuf,
     /// Per-face labels (PSB .seg, one line per face of the mesh file). Without it the mesh is
     /// drawn in one colour.
@@ -241,6 +241,8 @@ pub enum FormatArg {
     Off,
     /// Stanford PLY (ASCII or binary).
     Ply,
+    /// STL (binary or ASCII; its vertices are always welded by position).
+    Stl,
 }
 
 /// How the input is read and cleaned.
@@ -261,7 +263,7 @@ pub struct CleanArgs {
 /// `imseg info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
-    /// The mesh: .obj, .off or .ply, optionally gzip-compressed (.gz).
+    /// The mesh: .obj, .off, .ply or .stl, optionally gzip-compressed (.gz).
     pub mesh: PathBuf,
     /// Print one JSON object on stdout instead of the human report.
     #[arg(long)]
@@ -330,7 +332,7 @@ pub struct BandOptions {
 /// `imseg spectrum`.
 #[derive(Debug, Args)]
 pub struct SpectrumArgs {
-    /// The mesh: .obj, .off or .ply, optionally .gz.
+    /// The mesh: .obj, .off, .ply or .stl, optionally .gz.
     pub mesh: PathBuf,
     #[command(flatten)]
     pub band: BandOptions,
@@ -350,7 +352,7 @@ pub struct SpectrumArgs {
 /// `imseg band`.
 #[derive(Debug, Args)]
 pub struct BandArgs {
-    /// The mesh: .obj, .off or .ply, optionally .gz.
+    /// The mesh: .obj, .off, .ply or .stl, optionally .gz.
     pub mesh: PathBuf,
     /// Decimation levels (vertex counts), comma separated.
     #[arg(long, value_delimiter = ',', default_value = "1000,2000,3000,4000")]
@@ -403,7 +405,7 @@ pub enum EmbeddingArg {
 /// `imseg segment`.
 #[derive(Debug, Args)]
 pub struct SegmentArgs {
-    /// The mesh: .obj, .off or .ply, optionally .gz. Default: the bundled data/cat.obj, with
+    /// The mesh: .obj, .off, .ply or .stl, optionally .gz. Default: the bundled data/cat.obj, with
     /// outputs in a fresh folder.
     pub mesh: Option<PathBuf>,
     /// Number of segments: a number, or `auto` for the best-ranked gap candidate in [2, 20].

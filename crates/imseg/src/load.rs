@@ -49,11 +49,12 @@ pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
         FormatArg::Obj => Format::Obj,
         FormatArg::Off => Format::Off,
         FormatArg::Ply => Format::Ply,
+        FormatArg::Stl => Format::Stl,
     });
     let file = if path == Path::new("-") {
         let Some(format) = format else {
             return Err(input(
-                "reading the mesh from standard input (`-`) needs --format obj, off or ply",
+                "reading the mesh from standard input (`-`) needs --format obj, off, ply or stl",
             ));
         };
         let stdin = std::io::BufReader::with_capacity(1 << 16, std::io::stdin());
@@ -69,7 +70,12 @@ pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
         return Err(input(format!("{shown}: the file holds no faces")));
     }
     let (input_vertices, input_faces) = (soup.n_vertices(), soup.n_faces());
-    let cleaned = imseg_halfedge::clean(&soup, &clean_config(args))
+    let mut config = clean_config(args);
+    // STL shares no vertices: without welding every triangle would be a mesh of its own.
+    if format.or_else(|| Format::from_path(path)) == Some(Format::Stl) {
+        config.weld_exact = true;
+    }
+    let cleaned = imseg_halfedge::clean(&soup, &config)
         .input_err(format!("{shown}: cannot make a valid mesh"))?;
     Ok(Loaded {
         path: path.to_path_buf(),

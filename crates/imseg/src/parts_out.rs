@@ -389,6 +389,8 @@ fn format_of(path: &Path) -> PartsFormat {
         PartsFormat::Off
     } else if name.ends_with(".ply") {
         PartsFormat::Ply
+    } else if name.ends_with(".stl") {
+        PartsFormat::Stl
     } else {
         PartsFormat::Obj
     }

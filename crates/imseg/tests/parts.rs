@@ -163,6 +163,7 @@ fn stl_and_ply_parts_hold_each_segment() {
             if format == "stl" {
                 let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
                 assert_eq!(n, want, "{}", path.display());
+                assert_eq!(read_path(&path).unwrap().triangles.len(), want);
             } else {
                 let head = String::from_utf8_lossy(&bytes[..400.min(bytes.len())]).into_owned();
                 assert!(head.contains("property int face_id"), "{head}");
@@ -477,4 +478,28 @@ fn ply_vertex_colours_normals_and_uvs_survive_into_ply_and_obj_parts() {
             }
         }
     }
+}
+
+#[test]
+fn an_stl_input_is_welded_and_segments() {
+    let dir = tempfile::tempdir().unwrap();
+    let stl = dir.path().join("cat.stl");
+    let soup = read_path(&cat()).unwrap();
+    let mut bytes = Vec::new();
+    imseg_halfedge::io::write_stl(&mut bytes, &soup).unwrap();
+    std::fs::write(&stl, bytes).unwrap();
+    let seg = dir.path().join("cat.seg");
+    let (code, out, err) = run(imseg()
+        .arg("segment")
+        .arg(&stl)
+        .args(["-k", "6", "--json", "--seg"])
+        .arg(&seg));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // Welded back to the cat's own vertex count.
+    assert_eq!(v["vertices"], 7949);
+    assert_eq!(v["input_vertices"], 3 * 15894);
+    assert!(!err.contains("--weld"), "{err}");
+    let labels = std::fs::read_to_string(&seg).unwrap();
+    assert_eq!(labels.lines().count(), 15894);
 }

@@ -75,6 +75,8 @@ pub enum Format {
     Off,
     /// Stanford PLY; read as ASCII or binary, written as binary little-endian.
     Ply,
+    /// STL, binary or ASCII; written as binary. Its triangles share no vertices.
+    Stl,
 }
 
 impl Format {
@@ -89,6 +91,7 @@ impl Format {
             "obj" => Some(Self::Obj),
             "off" => Some(Self::Off),
             "ply" => Some(Self::Ply),
+            "stl" => Some(Self::Stl),
             _ => None,
         }
     }
@@ -130,6 +133,7 @@ fn read_sized<R: BufRead>(
         Format::Obj => obj::read_obj_counted(reader),
         Format::Off => off::read_off_sized(reader, size),
         Format::Ply => ply::read_ply_sized(reader, size),
+        Format::Stl => stl::read_stl_sized(reader, size),
     }?;
     Ok(MeshFile { soup, faces })
 }
@@ -261,6 +265,7 @@ pub fn write<W: Write>(writer: W, soup: &TriangleSoup, format: Format) -> io::Re
         Format::Obj => write_obj(writer, soup),
         Format::Off => write_off(writer, soup),
         Format::Ply => write_ply(writer, soup, &PlyOptions::default()),
+        Format::Stl => write_stl(writer, soup),
     }
 }
 

@@ -308,7 +308,7 @@ fn discover(dir: &Path) -> CmdResult<Vec<Model>> {
     }
     if models.is_empty() {
         return Err(input(format!(
-            "no mesh files (.obj, .off, .ply, optionally .gz) in {}",
+            "no mesh files (.obj, .off, .ply, .stl, optionally .gz) in {}",
             mesh_dir.display()
         )));
     }
