@@ -697,11 +697,13 @@ fn lines_longer_than_the_bound_are_refused_with_their_number() {
     let max = imseg_halfedge::io::MAX_LINE_BYTES;
     // 200 MiB of one comment line, produced on the fly: the reader must stop after the bound.
     let long = || std::io::repeat(b'#').take(200 << 20);
-    for format in [Format::Obj, Format::Off, Format::Ply] {
+    for format in [Format::Obj, Format::Off, Format::Ply, Format::Stl] {
         let head: &[u8] = match format {
             Format::Obj => b"v 0 0 0\n",
             Format::Off => b"OFF\n",
             Format::Ply => b"ply\n",
+            // ASCII STL (a `facet` near the start tells it from binary).
+            Format::Stl => b"solid facet\n",
         };
         let e = read(BufReader::new(head.chain(long())), format).unwrap_err();
         assert!(
