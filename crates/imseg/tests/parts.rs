@@ -164,7 +164,16 @@ fn stl_and_ply_parts_hold_each_segment() {
                 let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
                 assert_eq!(n, want, "{}", path.display());
                 assert_eq!(read_path(&path).unwrap().triangles.len(), want);
+                // stl_io, independent.
+                let mesh = stl_io::read_stl(&mut std::io::Cursor::new(&bytes)).unwrap();
+                assert_eq!(mesh.faces.len(), want);
             } else {
+                // ply-rs-bw, independent: the faces and their face_id property.
+                let parser = ply_rs_bw::parser::Parser::<ply_rs_bw::ply::DefaultElement>::new();
+                let ply = parser.read_ply(&mut std::io::Cursor::new(&bytes)).unwrap();
+                let faces = &ply.payload["face"];
+                assert_eq!(faces.len(), want);
+                assert!(faces[0].contains_key("face_id"));
                 let head = String::from_utf8_lossy(&bytes[..400.min(bytes.len())]).into_owned();
                 assert!(head.contains("property int face_id"), "{head}");
                 assert_eq!(read_path(&path).unwrap().triangles.len(), want);
