@@ -414,12 +414,23 @@ fn path_round_trips_in_every_format_plain_and_gzipped() {
         write_path(&path, &small).unwrap();
         assert_eq!(read_path(&path).unwrap(), small, "{name}");
     }
+    // STL keeps the corners, each triangle on vertices of its own, as f32.
+    let stl = dir.path().join("m.stl");
+    write_path(&stl, &small).unwrap();
+    let back = read_path(&stl).unwrap();
+    assert_eq!(back.triangles.len(), small.triangles.len());
+    for (t, u) in back.triangles.iter().zip(&small.triangles) {
+        for c in 0..3 {
+            let want = small.positions[u[c] as usize].map(|x| f64::from(x as f32));
+            assert_eq!(back.positions[t[c] as usize], want);
+        }
+    }
     let gz = std::fs::read(dir.path().join("m.obj.gz")).unwrap();
     assert_eq!(&gz[..2], &[0x1f, 0x8b]);
     // Nothing but the outputs is left in the folder (no temporary files).
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 6);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 7);
     assert!(matches!(
-        write_path(&dir.path().join("m.stl"), &soup),
+        write_path(&dir.path().join("m.3ds"), &soup),
         Err(WriteError::UnsupportedFormat { .. })
     ));
 }

@@ -547,9 +547,9 @@ fn gz_that_is_not_gzip_and_corrupt_gzip() {
 #[test]
 fn unsupported_or_missing_files_name_the_path() {
     let dir = tempfile::tempdir().unwrap();
-    let path = tmp_file(&dir, "mesh.stl", b"solid");
+    let path = tmp_file(&dir, "mesh.3ds", b"MM");
     let e = read_path(&path).unwrap_err();
-    assert!(matches!(e.kind(), ReadError::UnsupportedFormat { name } if name == "mesh.stl"));
+    assert!(matches!(e.kind(), ReadError::UnsupportedFormat { name } if name == "mesh.3ds"));
     let missing = dir.path().join("missing.obj");
     let e = read_path(&missing).unwrap_err();
     assert!(matches!(e.kind(), ReadError::Io { .. }));

@@ -309,7 +309,8 @@ mod tests {
         assert_eq!(f("a/b.OBJ"), Some(Format::Obj));
         assert_eq!(f("b.off.gz"), Some(Format::Off));
         assert_eq!(f("b.ply"), Some(Format::Ply));
-        assert_eq!(f("b.stl"), None);
+        assert_eq!(f("b.STL"), Some(Format::Stl));
+        assert_eq!(f("b.3ds"), None);
         assert_eq!(f("off"), None);
         assert_eq!(f("b.gz"), None);
     }
