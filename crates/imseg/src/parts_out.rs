@@ -72,16 +72,18 @@ impl PartsOutputs {
     }
 
     /// Writes every asked output of `input` (the mesh as read) labelled per face by `labels`.
-    /// `mesh_path` gives the parts' file names and the default format.
+    /// `mesh_path` gives the parts' file names and the default format. Returns the index map
+    /// (per part its file and the input face and vertex of each of its faces and vertices) for
+    /// the command's `--json` report, when any per-part output was asked for.
     pub fn write(
         &self,
         guard: &Guard,
         mesh_path: &Path,
         input: &TriangleSoup,
         labels: &[u32],
-    ) -> CmdResult {
+    ) -> CmdResult<Option<serde_json::Value>> {
         if !self.any() {
-            return Ok(());
+            return Ok(None);
         }
         let parts = split_parts(input, labels)
             .ok_or_else(|| crate::failure::input("the labels do not match the mesh's faces"))?;
@@ -145,6 +147,11 @@ impl PartsOutputs {
                         &a.1,
                         None,
                     ),
+                    // PLY holds texture coordinates per vertex: split the vertices where the
+                    // corners' values differ.
+                    (Some(a), PartsFormat::Ply) if ply.is_none() => {
+                        write_ply_split(w, part, *colour, &a.0)
+                    }
                     (_, PartsFormat::Glb) => {
                         let c = corner_data(part, attributes.as_ref().map(|a| &a.0), ply.as_ref());
                         write_glb(w, std::slice::from_ref(part), &[*colour], Some(&[c]))
@@ -175,22 +182,22 @@ impl PartsOutputs {
                 .runtime_err("cannot encode the parts summary")?;
             guard.write(&path, |w| w.write_all(text.as_bytes()))?;
         }
+        let map = json!({
+            "mesh": mesh_path.display().to_string(),
+            "faces": input.triangles.len(),
+            "vertices": input.positions.len(),
+            "parts": parts.iter().zip(&files).map(|(part, f)| json!({
+                "label": part.label,
+                "file": f.as_ref().map(|f| f.display().to_string()),
+                "face_origin": part.face_origin,
+                "vertex_origin": part.vertex_origin,
+            })).collect::<Vec<_>>(),
+        });
         if let Some(p) = &self.index_map {
-            let map = json!({
-                "mesh": mesh_path.display().to_string(),
-                "faces": input.triangles.len(),
-                "vertices": input.positions.len(),
-                "parts": parts.iter().zip(&files).map(|(part, f)| json!({
-                    "label": part.label,
-                    "file": f.as_ref().map(|f| f.display().to_string()),
-                    "face_origin": part.face_origin,
-                    "vertex_origin": part.vertex_origin,
-                })).collect::<Vec<_>>(),
-            });
             let text = serde_json::to_string(&map).runtime_err("cannot encode the index map")?;
             guard.write(p, |w| w.write_all(text.as_bytes()))?;
         }
-        Ok(())
+        Ok(Some(map))
     }
 }
 
@@ -366,6 +373,50 @@ fn write_part(
         }
         PartsFormat::Glb => write_glb(w, std::slice::from_ref(part), &[colour], None),
     }
+}
+
+/// A part as PLY with an OBJ input's per-corner texture coordinates and normals: one PLY vertex
+/// per distinct (vertex, `vt`, `vn`) of the part's corners, so seams stay seams, each with an
+/// `int vertex_id` naming its vertex in the input.
+fn write_ply_split(
+    w: &mut dyn Write,
+    part: &Part,
+    colour: [u8; 3],
+    a: &ObjAttributes,
+) -> std::io::Result<()> {
+    let mut index: std::collections::BTreeMap<(u32, u32, u32), u32> = Default::default();
+    let (mut positions, mut ids, mut uvs, mut normals) = (vec![], vec![], vec![], vec![]);
+    let mut triangles = Vec::with_capacity(part.mesh.triangles.len());
+    for (t, &f) in part.mesh.triangles.iter().zip(&part.face_origin) {
+        let mut tri = [0u32; 3];
+        for c in 0..3 {
+            let (uv, n) = (a.corner_uv[f as usize][c], a.corner_normal[f as usize][c]);
+            let key = (t[c], uv, n);
+            let next = positions.len() as u32;
+            let v = *index.entry(key).or_insert_with(|| {
+                positions.push(part.mesh.positions[t[c] as usize]);
+                ids.push(part.vertex_origin[t[c] as usize]);
+                uvs.push(a.uvs.get(uv as usize).copied().unwrap_or([0.0; 2]));
+                normals.push(a.normals.get(n as usize).copied().unwrap_or([0.0; 3]));
+                next
+            });
+            tri[c] = v;
+        }
+        triangles.push(tri);
+    }
+    let mesh = TriangleSoup::new(positions, triangles);
+    let colours = vec![colour; mesh.triangles.len()];
+    let mut options = PlyOptions::default()
+        .with_face_colors(&colours)
+        .with_face_ids(&part.face_origin)
+        .with_vertex_ids(&ids);
+    if !a.uvs.is_empty() {
+        options = options.with_vertex_uvs(&uvs);
+    }
+    if !a.normals.is_empty() {
+        options = options.with_vertex_normals(&normals);
+    }
+    write_ply(w, &mesh, &options)
 }
 
 fn extension(f: PartsFormat) -> &'static str {

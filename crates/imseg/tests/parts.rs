@@ -399,6 +399,52 @@ fn texture_coordinates_normals_and_materials_survive_per_corner() {
         covered += faces.len();
     }
     assert_eq!(covered, input.corner_uv.len());
+    // PLY parts split their vertices at seams and keep every corner's texture coordinates.
+    let plys = dir.path().join("ply");
+    std::fs::create_dir(&plys).unwrap();
+    let (code, _, err) = run(imseg()
+        .arg("segment")
+        .arg(&mesh)
+        .args(["-k", "4", "--parts-format", "ply", "--parts"])
+        .arg(&plys));
+    assert_eq!(code, 0, "{err}");
+    let mut ply_faces = 0;
+    for e in std::fs::read_dir(&plys).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|x| x != "ply") {
+            continue;
+        }
+        use ply_rs_bw::ply::Property as P;
+        let parser = ply_rs_bw::parser::Parser::<ply_rs_bw::ply::DefaultElement>::new();
+        let ply = parser
+            .read_ply(
+                &mut std::fs::File::open(&path)
+                    .map(std::io::BufReader::new)
+                    .unwrap(),
+            )
+            .unwrap();
+        let float = |p: &P| match p {
+            P::Float(x) => *x,
+            other => panic!("{other:?}"),
+        };
+        let verts = &ply.payload["vertex"];
+        for face in &ply.payload["face"] {
+            let P::Int(f) = face["face_id"] else {
+                panic!("face_id")
+            };
+            let corners: Vec<usize> = match &face["vertex_indices"] {
+                P::ListInt(l) => l.iter().map(|&i| i as usize).collect(),
+                other => panic!("{other:?}"),
+            };
+            for (c, &v) in corners.iter().enumerate() {
+                let uv = [float(&verts[v]["s"]), float(&verts[v]["t"])];
+                let want = input.uvs[input.corner_uv[f as usize][c] as usize].map(|x| x as f32);
+                assert_eq!(uv, want, "face {f} corner {c}");
+            }
+            ply_faces += 1;
+        }
+    }
+    assert_eq!(ply_faces, input.corner_uv.len());
     // The groups file: the same corners, grouped, with materials stated per group.
     let g = read_obj_attributes_path(&groups).unwrap();
     assert_eq!(g.corner_uv.len(), input.corner_uv.len());
@@ -511,4 +557,26 @@ fn an_stl_input_is_welded_and_segments() {
     assert!(!err.contains("--weld"), "{err}");
     let labels = std::fs::read_to_string(&seg).unwrap();
     assert_eq!(labels.lines().count(), 15894);
+}
+
+#[test]
+fn the_json_report_gives_the_way_back_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, out, err) = run(imseg()
+        .arg("segment")
+        .arg(cat())
+        .args(["-k", "3", "--json", "--parts"])
+        .arg(dir.path()));
+    assert_eq!(code, 0, "{err}");
+    let v = common::json(&out);
+    let parts = v["index_map"]["parts"].as_array().unwrap();
+    assert_eq!(
+        parts.len(),
+        v["levels"][0]["segments"].as_u64().unwrap() as usize
+    );
+    let faces: usize = parts
+        .iter()
+        .map(|p| p["face_origin"].as_array().unwrap().len())
+        .sum();
+    assert_eq!(faces, 15894);
 }

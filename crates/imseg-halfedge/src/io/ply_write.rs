@@ -9,6 +9,7 @@
 //! [property float nx / ny / nz]
 //! [property float s / t]
 //! [property uchar red / green / blue]
+//! [property int vertex_id]
 //! element face M
 //! property list uchar int vertex_indices
 //! [property uchar red / green / blue]
@@ -36,6 +37,10 @@ pub struct PlyOptions<'a> {
     pub vertex_normals: Option<&'a [[f64; 3]]>,
     /// `#V` texture coordinates, written as `float s t` vertex properties.
     pub vertex_uvs: Option<&'a [[f64; 2]]>,
+    /// `#V` indices of each vertex in the mesh it came from, written as an `int vertex_id`
+    /// vertex property (for vertices split at texture seams); values above `i32::MAX` are
+    /// rejected.
+    pub vertex_ids: Option<&'a [u32]>,
     /// `#F` RGB colours, written as `uchar red green blue` face properties.
     pub face_colors: Option<&'a [[u8; 3]]>,
     /// `#F` labels (e.g. segment ids), written as an `int label` face property; values above
@@ -65,6 +70,13 @@ impl<'a> PlyOptions<'a> {
     #[must_use]
     pub fn with_vertex_uvs(mut self, uvs: &'a [[f64; 2]]) -> Self {
         self.vertex_uvs = Some(uvs);
+        self
+    }
+
+    /// Sets [`PlyOptions::vertex_ids`].
+    #[must_use]
+    pub fn with_vertex_ids(mut self, ids: &'a [u32]) -> Self {
+        self.vertex_ids = Some(ids);
         self
     }
 
@@ -102,6 +114,7 @@ impl<'a> PlyOptions<'a> {
         check("vertex_colors", self.vertex_colors.map(<[_]>::len), nv)?;
         check("vertex_normals", self.vertex_normals.map(<[_]>::len), nv)?;
         check("vertex_uvs", self.vertex_uvs.map(<[_]>::len), nv)?;
+        check("vertex_ids", self.vertex_ids.map(<[_]>::len), nv)?;
         check("face_colors", self.face_colors.map(<[_]>::len), nf)?;
         check("face_labels", self.face_labels.map(<[_]>::len), nf)?;
         check("face_ids", self.face_ids.map(<[_]>::len), nf)?;
@@ -157,6 +170,9 @@ pub fn write_ply<W: Write>(
     if options.vertex_colors.is_some() {
         header.push_str(rgb);
     }
+    if options.vertex_ids.is_some() {
+        header.push_str("property int vertex_id\n");
+    }
     header.push_str(&format!("element face {}\n", soup.triangles.len()));
     header.push_str("property list uchar int vertex_indices\n");
     if options.face_colors.is_some() {
@@ -190,6 +206,9 @@ pub fn write_ply<W: Write>(
         }
         if let Some(colors) = options.vertex_colors {
             record.extend_from_slice(&colors[v]);
+        }
+        if let Some(ids) = options.vertex_ids {
+            record.extend_from_slice(&(ids[v] as i32).to_le_bytes());
         }
         writer.write_all(&record)?;
     }

@@ -115,8 +115,12 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     if let Some(p) = &outputs.png {
         write_picture(&guard, p, &loaded.input, &input_labels[0], &args.picture)?;
     }
-    parts.write(&guard, &mesh_path, &loaded.input, &input_labels[0])?;
+    let index_map = parts.write(&guard, &mesh_path, &loaded.input, &input_labels[0])?;
     let mut report = report(&result, &loaded, &input_labels);
+    if let Some(map) = index_map {
+        // The way back from the per-part files to the input, as in --index-map.
+        report["index_map"] = map;
+    }
     // A tolerance below what f64 arithmetic reaches is not refused: the solve does its best,
     // and both the report and stderr say that the tolerance was not met.
     let worst = result.residuals.iter().copied().fold(0.0, f64::max);
