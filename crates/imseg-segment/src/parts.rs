@@ -191,6 +191,17 @@ pub fn over_segment(
     config: &KMeansConfig,
 ) -> Result<(Vec<u32>, OverSegmentReport), SegmentError> {
     let c = kmeans(points, d, clusters, config)?;
+    faces_of(&c, points, d, triangles, clusters)
+}
+
+/// Faces by the majority of their vertices' clusters, with the report.
+fn faces_of(
+    c: &crate::kmeans::Clustering,
+    points: &[f64],
+    d: usize,
+    triangles: &[[u32; 3]],
+    clusters: usize,
+) -> Result<(Vec<u32>, OverSegmentReport), SegmentError> {
     let faces = face_labels(triangles, &c.labels, points, d, &c.centroids)?;
     Ok((
         faces,
@@ -243,16 +254,7 @@ pub fn over_segment_from_proxy(
         &KMeansConfig::default(),
     )?;
     let c = kmeans_from(points, d, &coarse.centroids, config)?;
-    let (vertex, centres) = (&c.labels, &c.centroids);
-    let faces = face_labels(triangles, vertex, points, d, centres)?;
-    Ok((
-        faces,
-        OverSegmentReport {
-            clusters,
-            kmeans_iterations: c.iterations,
-            kmeans_converged: c.converged,
-        },
-    ))
+    faces_of(&c, points, d, triangles, clusters)
 }
 
 /// What the snapping did.

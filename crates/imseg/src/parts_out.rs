@@ -229,36 +229,8 @@ fn obj_attributes(
 /// The input's attributes on the corners of a part, for the GLB (a corner without a value in
 /// a table that has some gets zeros: glTF wants every vertex to have every attribute).
 fn corner_data(part: &Part, a: Option<&ObjAttributes>, ply: Option<&PlyAttributes>) -> CornerData {
-    let per_corner = |table: &[[u32; 3]], n: usize| -> Option<Vec<u32>> {
-        (n > 0).then(|| {
-            part.face_origin
-                .iter()
-                .flat_map(|&f| table[f as usize])
-                .collect()
-        })
-    };
-    let uvs = a.and_then(|a| {
-        per_corner(&a.corner_uv, a.uvs.len()).map(|idx| {
-            idx.iter()
-                .map(|&i| {
-                    a.uvs
-                        .get(i as usize)
-                        .map_or([0.0; 2], |t| t.map(|x| x as f32))
-                })
-                .collect()
-        })
-    });
-    let normals = a.and_then(|a| {
-        per_corner(&a.corner_normal, a.normals.len()).map(|idx| {
-            idx.iter()
-                .map(|&i| {
-                    a.normals
-                        .get(i as usize)
-                        .map_or([0.0; 3], |n| n.map(|x| x as f32))
-                })
-                .collect()
-        })
-    });
+    let uvs = a.and_then(|a| per_corner(part, &a.corner_uv, &a.uvs));
+    let normals = a.and_then(|a| per_corner(part, &a.corner_normal, &a.normals));
     let colors = ply.and_then(|p| p.colors.as_ref()).map(|c| {
         part.mesh
             .triangles
@@ -271,6 +243,26 @@ fn corner_data(part: &Part, a: Option<&ObjAttributes>, ply: Option<&PlyAttribute
         normals,
         colors,
     }
+}
+
+/// The values of `table` (indices into `values`, per input corner) on the part's corners, as
+/// `f32`; `None` when there are no values.
+fn per_corner<const N: usize>(
+    part: &Part,
+    table: &[[u32; 3]],
+    values: &[[f64; N]],
+) -> Option<Vec<[f32; N]>> {
+    (!values.is_empty()).then(|| {
+        part.face_origin
+            .iter()
+            .flat_map(|&f| table[f as usize])
+            .map(|i| {
+                values
+                    .get(i as usize)
+                    .map_or([0.0; N], |v| v.map(|x| x as f32))
+            })
+            .collect()
+    })
 }
 
 /// The values of the part's vertices, by their input index.
