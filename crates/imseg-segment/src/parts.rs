@@ -38,9 +38,9 @@ use crate::labels::{UnionFind, face_labels};
 pub struct AutoK {
     /// Clusters of the over-segmentation when k is not known.
     pub over_segments: usize,
-    /// Largest and smallest k the rule considers (2 when none qualifies).
+    /// Largest k the rule considers.
     pub max_k: usize,
-    /// Smallest k the rule considers.
+    /// Smallest k the rule considers (below it, or when none qualifies, k = 2).
     pub min_k: usize,
     /// The merge into k must have gained this many times more than the next one.
     pub gain_ratio: f64,
@@ -304,15 +304,23 @@ pub fn snap_to_creases(
 ) -> SnapReport {
     let n_f = triangles.len();
     let t = Instant::now();
+    // The mean embedding of every face, formed once: the moves read them again and again.
+    let mut face_points = vec![0.0; n_f * d];
+    if d > 0 {
+        face_points
+            .par_chunks_mut(d)
+            .zip(triangles.par_iter())
+            .for_each(|(y, t)| face_point(points, d, t, y));
+    }
+    let face_points = &face_points;
     // Area-weighted centres, summed chunk by chunk in a fixed order.
     let partial: Vec<(Vec<f64>, Vec<f64>)> = (0..n_f.div_ceil(CHUNK_FACES))
         .into_par_iter()
         .map(|c| {
             let mut sum = vec![0.0; n_labels * d];
             let mut area = vec![0.0; n_labels];
-            let mut y = vec![0.0; d];
             for f in c * CHUNK_FACES..((c + 1) * CHUNK_FACES).min(n_f) {
-                face_point(points, d, &triangles[f], &mut y);
+                let y = &face_points[f * d..(f + 1) * d];
                 let l = labels[f] as usize;
                 let a = dual.areas[f];
                 area[l] += a;
@@ -340,16 +348,16 @@ pub fn snap_to_creases(
             }
         }
     }
-    // ‖Y_f − μ_l‖², with Y_f formed on the fly: a move reads only its band's faces, so an
-    // F × K table would cost more than it saves.
+    // ‖Y_f − μ_l‖², from the face points: a move reads only its band's faces, so an F × K
+    // table of distances would cost more than it saves.
     let dist = |f: usize, l: u32| -> f64 {
-        let t = &triangles[f];
-        let (a, b, c) = (t[0] as usize * d, t[1] as usize * d, t[2] as usize * d);
+        let y = &face_points[f * d..(f + 1) * d];
         let mu = &centres[l as usize * d..(l as usize + 1) * d];
-        (0..d)
-            .map(|j| {
-                let y = (points[a + j] + points[b + j] + points[c + j]) / 3.0 - mu[j];
-                y * y
+        y.iter()
+            .zip(mu)
+            .map(|(a, b)| {
+                let e = a - b;
+                e * e
             })
             .sum()
     };

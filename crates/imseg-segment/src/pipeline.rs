@@ -115,7 +115,8 @@ impl Default for SegmentConfig {
 /// One segmentation at one `k`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Level {
-    /// Number of clusters asked of k-means.
+    /// The k asked: k-means clusters ([`Method::KMeans`]) or the merge level
+    /// ([`Method::Parts`]).
     pub k: usize,
     /// Per-vertex labels in the input vertex order (the clean mesh's numbering).
     pub vertex_labels: Vec<u32>,
@@ -125,11 +126,12 @@ pub struct Level {
     pub n_segments: usize,
     /// Faces per segment.
     pub segment_sizes: Vec<usize>,
-    /// Lloyd iterations run.
+    /// Lloyd iterations run (of the over-segmentation, for [`Method::Parts`]).
     pub kmeans_iterations: usize,
     /// Whether the assignments stopped changing.
     pub kmeans_converged: bool,
-    /// Faces moved by island merging (0 with merging off).
+    /// Faces moved by island merging (0 with merging off), or by the snapping to creases
+    /// ([`Method::Parts`]).
     pub faces_moved: usize,
     /// Islands merged.
     pub islands_merged: usize,
