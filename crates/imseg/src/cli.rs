@@ -31,8 +31,10 @@ pub enum Command {
     /// Band-preservation study (the paper's Figure 3): the band at several decimation levels,
     /// the relative deviation from the finest level, CSV and an SVG plot.
     Band(BandArgs),
-    /// Segment a mesh (the paper's Algorithm 1 on a multiresolution solver). Without a mesh
-    /// argument, segments the bundled cat (data/cat.obj) into a fresh folder named on stderr.
+    /// Segment a mesh: the paper's band and eigenvectors on a multiresolution solver, then
+    /// parts snapped to creases (`--method kmeans` or `--paper` for the paper's k-means).
+    /// Without a mesh argument, segments the bundled cat (data/cat.obj) into a fresh folder
+    /// named on stderr.
     Segment(SegmentArgs),
     /// Draw a mesh coloured by a segmentation into a PNG (software z-buffer, several views).
     Render(RenderArgs),
@@ -76,8 +78,8 @@ pub struct BatchArgs {
     /// Output folder: per-model `.seg` and `.json`, plus `summary.jsonl`.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Segments per model: `auto`, `from-gt` (median segment count of the model's ground
-    /// truths, as the benchmark allows for methods that take k), or a number.
+    /// Segments per model: `auto`, `from-gt` (the benchmark's ByModel count: the most common
+    /// segment count of the model's ground truths, ties toward the median), or a number.
     #[arg(short = 'k', long = "k", default_value = "auto")]
     pub k: String,
     /// Process only shard i of n (`i/n`, 0-based): the sorted file list is split
@@ -408,7 +410,8 @@ pub struct SegmentArgs {
     /// The mesh: .obj, .off, .ply or .stl, optionally .gz. Default: the bundled data/cat.obj, with
     /// outputs in a fresh folder.
     pub mesh: Option<PathBuf>,
-    /// Number of segments: a number, or `auto` for the best-ranked gap candidate in [2, 20].
+    /// Number of segments: a number, or `auto` (read off the merges with the parts stages; the
+    /// best-ranked gap candidate in [2, 20] with `--method kmeans`).
     #[arg(short = 'k', long = "k", default_value = "auto")]
     pub k: String,
     /// Segment at every gap candidate (the paper's hierarchy); needs --out.

@@ -29,9 +29,13 @@
 //! retries them.
 //!
 //! # k
-//! `-k from-gt` uses the median number of segments of the model's ground truths, as the
-//! benchmark allows for methods that take k; for an even number of truths, the lower of the two
-//! middle counts (an integer that one of the truths actually has).
+//! `-k from-gt` uses the benchmark's ByModel rule for methods that take k: the most common
+//! segment count among the model's ground truths, ties toward the median (the lower middle for
+//! an even number of truths), then toward the smaller count.
+//!
+//! # Scoring
+//! Predicted segments are split into their face-connected pieces before scoring, as the
+//! benchmark's own preprocessing does (`--no-component-split` scores the labels as they are).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
