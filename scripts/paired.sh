@@ -3,7 +3,7 @@
 # mesh, `imseg segment MESH -k 10 --json`, and prints per run the wall and user seconds and
 # peak RSS (GNU time), the in-process total and the decimate / factorize / refine stage times
 # and the refinement's iteration count. This host's speed drifts from minute to minute, so
-# only runs adjacent in time compare (BENCHMARKS.md, section 13).
+# only runs adjacent in time compare (BENCHMARKS.md).
 #
 # Usage: scripts/paired.sh MESH REPS BIN [BIN...]
 # Needs GNU time (/usr/bin/time) and python3 (standard library only).

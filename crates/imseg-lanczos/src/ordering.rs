@@ -10,7 +10,7 @@
 //! Positive Definite Systems*, 1981, ch. 8): on a surface a level set is a closed curve of
 //! O(√n) vertices, nearly as short as the best cut and several times cheaper to find. Leaves
 //! of at most [`LEAF`] vertices are ordered by faer's AMD. Measured on the 933k-vertex pencil
-//! of the pipeline (`examples/orderings`, BENCHMARKS.md sections 12–13): 0.807× the fill of
+//! of the pipeline (`examples/orderings`, the git history of BENCHMARKS.md): 0.807× the fill of
 //! AMD (level sets alone with 2000-vertex leaves 0.868×, with 500-vertex leaves 0.847×), and no
 //! gain at 134k, hence the size threshold of [`crate::FillOrdering::Auto`].
 //!
@@ -34,8 +34,8 @@ const PARALLEL_MIN: usize = 20_000;
 /// Subgraphs of at least this many vertices get a multilevel separator ([`crate::separator`])
 /// instead of a level set: at 933k rows the top two levels (three separators) bring the fill
 /// from 0.847× to 0.807× that of AMD for 0.07 s more ordering time, while multilevel
-/// separators all the way down (0.76×) took 2.4 s instead of 0.6 s (BENCHMARKS.md, sections
-/// 12–13).
+/// separators all the way down (0.76×) took 2.4 s instead of 0.6 s (BENCHMARKS.md, "Tried and
+/// dropped").
 pub(crate) const MULTILEVEL_MIN: usize = 300_000;
 
 /// An undirected graph in compressed adjacency form, no self loops.

@@ -55,7 +55,7 @@ pub struct BandConfig {
     /// pairs only rank the gaps and seed the full-resolution refinement, which corrects them
     /// to its own tolerance; an eigenvalue's error is of the order of its residual squared,
     /// so the band agrees with a `1e-10` solve to about `1e-13` relative while the solver
-    /// needs fewer restarts (BENCHMARKS.md, section 15).
+    /// needs fewer restarts (measured when it was introduced; git history of BENCHMARKS.md).
     pub proxy_tol: f64,
     /// When the solver stops at its restart cap short of its tolerance (`lanczos.tol`, or
     /// `proxy_tol` on a proxy), its pairs are still used if every residual is at most this
