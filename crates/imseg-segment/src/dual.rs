@@ -2,6 +2,8 @@
 //! faces sharing a mesh edge, with that edge's length, the angle between the two face normals
 //! and whether the fold is concave.
 
+use imseg_halfedge::geometry::{dot, face_area, face_normal, norm, vector};
+
 use crate::labels::{for_each_edge_group, sorted_edge_faces};
 
 /// One edge of the dual graph: two faces sharing a mesh edge.
@@ -63,43 +65,27 @@ impl DualGraph {
     }
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
 /// Builds the dual graph of `triangles` over `positions` (indices must be valid).
 #[must_use]
 pub fn dual_graph(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> DualGraph {
     let n_f = triangles.len();
-    let mut normals = Vec::with_capacity(n_f);
-    let mut centroids = Vec::with_capacity(n_f);
-    let mut areas = Vec::with_capacity(n_f);
-    for t in triangles {
-        let [a, b, c] = t.map(|v| positions[v as usize]);
-        let n = imseg_halfedge::geometry::cross(&sub(b, a), &sub(c, a));
-        let len = dot(n, n).sqrt();
-        areas.push(0.5 * len);
-        normals.push(if len > 0.0 {
-            [n[0] / len, n[1] / len, n[2] / len]
-        } else {
-            [0.0; 3]
-        });
-        centroids.push([
-            (a[0] + b[0] + c[0]) / 3.0,
-            (a[1] + b[1] + c[1]) / 3.0,
-            (a[2] + b[2] + c[2]) / 3.0,
-        ]);
-    }
+    let normals: Vec<[f64; 3]> = triangles
+        .iter()
+        .map(|t| face_normal(positions, t))
+        .collect();
+    let areas: Vec<f64> = triangles.iter().map(|t| face_area(positions, t)).collect();
+    let centroids: Vec<[f64; 3]> = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| positions[v as usize]);
+            [0, 1, 2].map(|i| (a[i] + b[i] + c[i]) / 3.0)
+        })
+        .collect();
     let mut edges = Vec::new();
     let sorted = sorted_edge_faces(triangles);
     for_each_edge_group(&sorted, |key, group| {
         let (va, vb) = ((key >> 32) as usize, (key & 0xffff_ffff) as usize);
-        let d = sub(positions[va], positions[vb]);
-        let length = dot(d, d).sqrt();
+        let length = norm(&vector(&positions[vb], &positions[va]));
         for x in 0..group.len() {
             for y in x + 1..group.len() {
                 let (f, g) = (group[x].1.min(group[y].1), group[x].1.max(group[y].1));
@@ -107,11 +93,9 @@ pub fn dual_graph(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> DualGraph {
                     continue;
                 }
                 let (nf, ng) = (normals[f as usize], normals[g as usize]);
-                let angle = dot(nf, ng).clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
-                let concave = dot(
-                    sub(centroids[g as usize], centroids[f as usize]),
-                    sub(nf, ng),
-                ) > 0.0;
+                let angle = dot(&nf, &ng).clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
+                let step = vector(&centroids[f as usize], &centroids[g as usize]);
+                let concave = dot(&step, &vector(&ng, &nf)) > 0.0;
                 edges.push(DualEdge {
                     faces: [f, g],
                     length,

@@ -5,6 +5,7 @@
 use std::time::Instant;
 
 use imseg_lanczos::{Block, Eigenpairs};
+use imseg_laplacian::{MassKind, mass_matrix};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -468,18 +469,10 @@ fn proxy_embedding(band: &Band, n_zero: usize) -> Option<(Vec<f64>, Vec<f64>)> {
         n_zero,
         EmbeddingKind::Scaled,
     );
-    let mut weights = vec![0.0; n_c];
-    for t in &proxy.triangles {
-        let a = imseg_halfedge::geometry::face_area(&proxy.positions, t) / 3.0;
-        for &v in t {
-            weights[v as usize] += a;
-        }
-    }
-    // A proxy vertex of zero area (never after decimation of a clean mesh) still counts a bit.
-    let floor = weights.iter().copied().fold(0.0f64, f64::max) * 1e-12;
-    for w in &mut weights {
-        *w = w.max(floor).max(f64::MIN_POSITIVE);
-    }
+    // A third of each face's area per corner: the barycentric lumped mass. The proxy's band
+    // was solved with a mass of its own, so a failure here cannot happen for a proxy that
+    // reached this point; without weights the mesh's own k-means is used instead.
+    let weights = mass_matrix(&proxy.positions, &proxy.triangles, MassKind::Barycentric).ok()?;
     Some((points, weights))
 }
 

@@ -423,24 +423,16 @@ fn extension(f: PartsFormat) -> &'static str {
 
 /// The format of the input file by its name (`.gz` looked through); OBJ when unknown.
 fn format_of(path: &Path) -> PartsFormat {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_lowercase())
-        .unwrap_or_default();
-    let name = name.strip_suffix(".gz").unwrap_or(&name);
-    if name.ends_with(".off") {
-        PartsFormat::Off
-    } else if name.ends_with(".ply") {
-        PartsFormat::Ply
-    } else if name.ends_with(".stl") {
-        PartsFormat::Stl
-    } else {
-        PartsFormat::Obj
+    match Format::from_path(path) {
+        Some(Format::Off) => PartsFormat::Off,
+        Some(Format::Ply) => PartsFormat::Ply,
+        Some(Format::Stl) => PartsFormat::Stl,
+        Some(Format::Obj) | None => PartsFormat::Obj,
     }
 }
 
 /// The file name without its format extensions (`cat.obj.gz` → `cat`).
-fn file_stem(path: &Path) -> String {
+pub(crate) fn file_stem(path: &Path) -> String {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())

@@ -229,14 +229,7 @@ fn fresh_folder(base: &str) -> CmdResult<PathBuf> {
 }
 
 fn stem(path: &Path) -> String {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    name.trim_end_matches(".gz")
-        .rsplit_once('.')
-        .map_or(name.as_str(), |(s, _)| s)
-        .to_string()
+    crate::parts_out::file_stem(path)
 }
 
 fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
