@@ -580,3 +580,26 @@ fn the_json_report_gives_the_way_back_too() {
         .sum();
     assert_eq!(faces, 15894);
 }
+
+#[test]
+fn the_prolongated_band_claims_no_tolerance() {
+    let (code, out, err) =
+        run(imseg()
+            .arg("segment")
+            .arg(cat())
+            .args(["-k", "3", "--json", "--prolongated-band"]));
+    assert_eq!(code, 0, "{err}");
+    let v = common::json(&out);
+    assert_eq!(
+        v["tolerance_met"],
+        serde_json::Value::Null,
+        "nothing refined"
+    );
+    assert_eq!(v["refinement"], serde_json::Value::Null);
+    assert!(!err.contains("was not reached"), "{err}");
+    let (_, out, _) = run(imseg()
+        .arg("segment")
+        .arg(cat())
+        .args(["-k", "3", "--json"]));
+    assert_eq!(common::json(&out)["tolerance_met"], true);
+}

@@ -123,10 +123,17 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     }
     // A tolerance below what f64 arithmetic reaches is not refused: the solve does its best,
     // and both the report and stderr say that the tolerance was not met.
+    // With --prolongated-band nothing is refined and the residuals are unknown (NaN): the
+    // report says null rather than claiming the tolerance.
+    let refined = result.residuals.iter().all(|r| !r.is_nan());
     let worst = result.residuals.iter().copied().fold(0.0, f64::max);
     let tolerance_met = worst <= args.tol;
-    report["tolerance_met"] = json!(tolerance_met);
-    if !tolerance_met {
+    report["tolerance_met"] = if refined {
+        json!(tolerance_met)
+    } else {
+        serde_json::Value::Null
+    };
+    if refined && !tolerance_met {
         note(&format!(
             "imseg: warning: --tol {:e} was not reached: the largest residual of the \
              eigenpairs is {worst:.1e} (f64 arithmetic rarely gets below about 1e-12)",
