@@ -37,6 +37,7 @@ pub mod geometry;
 mod ids;
 pub mod io;
 pub mod mesh;
+pub mod palette;
 pub mod parts;
 mod soup;
 

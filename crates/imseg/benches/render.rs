@@ -8,7 +8,8 @@ use std::time::Instant;
 #[allow(dead_code)]
 mod render;
 
-use render::{RenderOptions, label_colors, render};
+use imseg_halfedge::palette::label_colors;
+use render::{RenderOptions, render};
 
 /// A UV sphere with `slices` around y and `stacks` from pole to pole, radius 1, with a ripple
 /// so that shading varies; labels: 8 longitude sectors times 2 hemispheres.

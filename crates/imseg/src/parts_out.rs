@@ -18,7 +18,7 @@ use serde_json::json;
 use crate::cli::PartsFormat;
 use crate::failure::{Classify, CmdResult, input};
 use crate::output::Guard;
-use crate::render::label_colors;
+use imseg_halfedge::palette::label_colors;
 
 /// Which per-part outputs a command writes.
 #[derive(Debug, Clone, Default)]

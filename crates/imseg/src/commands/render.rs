@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use imseg_halfedge::TriangleSoup;
+use imseg_halfedge::palette::label_colors;
 
 use crate::cli::{CleanArgs, PictureArgs, RenderArgs, UpArg};
 use crate::commands::eval::read_labels;
@@ -10,9 +11,7 @@ use crate::failure::{CmdResult, input};
 use crate::load::load;
 use crate::output::Guard;
 use crate::progress;
-use crate::render::{
-    Image, MAX_SAMPLES, RenderOptions, UpAxis, label_colors, render, samples, write_png,
-};
+use crate::render::{Image, MAX_SAMPLES, RenderOptions, UpAxis, render, samples, write_png};
 
 /// Runs `imseg render`.
 pub fn run(args: &RenderArgs) -> CmdResult {
