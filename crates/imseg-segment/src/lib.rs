@@ -28,6 +28,7 @@ pub mod dual;
 pub mod embedding;
 pub mod expansion;
 pub mod maxflow;
+pub mod options;
 pub mod parts;
 pub mod pipeline;
 mod pipeline_error;

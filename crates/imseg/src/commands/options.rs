@@ -3,6 +3,7 @@
 use imseg_decimate::Decimator;
 use imseg_laplacian::MassKind;
 use imseg_segment::band::Operator;
+use imseg_segment::options::MethodOptions;
 use imseg_segment::pipeline::Method;
 use imseg_segment::{BandConfig, SegmentConfig};
 
@@ -34,42 +35,41 @@ pub fn operator(o: OperatorArg) -> Operator {
     }
 }
 
-/// The band configuration of the shared band flags, checked: the band holds at least one
-/// eigenvalue. Whether the proxy can hold the band depends on the mesh: [`check_proxy`].
+/// The library's band options of the shared band flags.
+pub fn band_options(b: &BandOptions) -> imseg_segment::options::BandOptions {
+    let mut o = imseg_segment::options::BandOptions::default();
+    o.band = b.band;
+    o.mass = mass(b.mass);
+    o.proxy = b.proxy;
+    o.proxy_threshold = b.proxy_threshold;
+    o.full = b.full;
+    o.decimator = decimator(b.decimator);
+    o.proxy_tol = b.proxy_tol;
+    o
+}
+
+/// The band configuration of the shared band flags, checked by the library (the band holds at
+/// least one eigenvalue). Whether the proxy can hold the band depends on the mesh:
+/// [`check_proxy`].
 pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
-    if b.band == 0 {
-        return Err(input("--band must be at least 1"));
-    }
-    if !(b.proxy_tol.is_finite() && b.proxy_tol > 0.0 && b.proxy_tol < 1.0) {
-        return Err(input(format!(
-            "--proxy-tol must be in (0, 1), not {}",
-            b.proxy_tol
-        )));
-    }
-    let mut c = BandConfig::default();
-    c.n_eigen = b.band;
-    c.mass = mass(b.mass);
-    c.proxy_vertices = b.proxy;
-    c.proxy_threshold = b.proxy_threshold;
-    c.force_full = b.full;
-    c.decimator = decimator(b.decimator);
-    c.proxy_tol = b.proxy_tol;
-    Ok(c)
+    band_options(b).config().map_err(input)
+}
+
+/// The library's method options of the method flags.
+pub fn method_options(m: &MethodArgs) -> MethodOptions {
+    let mut o = MethodOptions::default();
+    o.method = match m.method {
+        MethodArg::Parts => Method::Parts,
+        MethodArg::Kmeans => Method::KMeans,
+    };
+    o.paper = m.paper;
+    o.prolongated_band = m.prolongated_band;
+    o
 }
 
 /// Applies the method flags to a segmentation configuration.
 pub fn apply_method(m: &MethodArgs, c: &mut SegmentConfig) -> CmdResult {
-    c.method = if m.paper || m.method == MethodArg::Kmeans {
-        Method::KMeans
-    } else {
-        Method::Parts
-    };
-    if m.prolongated_band && c.method != Method::Parts {
-        return Err(input("--prolongated-band needs --method parts"));
-    }
-    c.merge_islands = !m.paper;
-    c.prolongated_band = m.prolongated_band;
-    Ok(())
+    method_options(m).apply(c).map_err(input)
 }
 
 /// The method flags as they would be typed, for batch settings.
@@ -87,18 +87,10 @@ pub fn method_flags(m: &MethodArgs) -> String {
     out
 }
 
-/// Checks that the proxy can hold the band (a proxy smaller than the band would silently
-/// shorten it) when a mesh of `n_vertices` is actually solved on a proxy: not with `--full`,
-/// not for meshes at or below the proxy threshold.
+/// Checks that the proxy can hold the band when a mesh of `n_vertices` is solved on a proxy
+/// (`imseg_segment::options::check_proxy`).
 pub fn check_proxy(c: &BandConfig, n_vertices: usize) -> CmdResult {
-    let need = c.n_eigen.max(4);
-    if c.uses_proxy(n_vertices) && c.proxy_vertices < need {
-        return Err(input(format!(
-            "--proxy {} cannot hold a band of {} eigenvalues (use at least {})",
-            c.proxy_vertices, c.n_eigen, need
-        )));
-    }
-    Ok(())
+    imseg_segment::options::check_proxy(c, n_vertices).map_err(input)
 }
 
 #[cfg(test)]

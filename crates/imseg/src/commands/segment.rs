@@ -7,11 +7,12 @@ use imseg_halfedge::io::{PlyOptions, write_ply, write_seg};
 use imseg_halfedge::palette::{label_colors, palette};
 use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
-use imseg_segment::{KChoice, Level, SegmentConfig, Segmentation, input_face_labels, segment};
+use imseg_segment::options::SegmentOptions;
+use imseg_segment::{Level, SegmentConfig, Segmentation, input_face_labels, segment};
 use serde_json::json;
 
 use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
-use crate::commands::options::{band_config, check_proxy};
+use crate::commands::options::{band_options, check_proxy, method_options};
 use crate::commands::render::{check_picture, write_picture};
 use crate::commands::{mesh_failure, note, print_json, print_text, weld_hint};
 use crate::failure::{Classify, CmdResult, input};
@@ -239,42 +240,24 @@ fn stem(path: &Path) -> String {
     crate::parts_out::file_stem(path)
 }
 
+/// The flags as the library's options, checked by the library.
 fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
-    let mut c = SegmentConfig::default();
-    c.band = band_config(&args.band)?;
-    c.k = match args.k.as_str() {
-        "auto" => KChoice::Auto,
-        s => match s.parse::<usize>() {
-            Ok(k) if k >= 1 => KChoice::Fixed(k),
-            _ => {
-                return Err(input(format!(
-                    "-k takes `auto` or a positive number, not `{s}`"
-                )));
-            }
-        },
-    };
-    if args.band.band == 0 {
-        return Err(input("--band must be at least 1"));
-    }
-    if !(args.tol.is_finite() && args.tol > 0.0) {
-        return Err(input(format!("--tol must be positive, not {}", args.tol)));
-    }
-    c.gap_rule = match args.gap_rule {
+    let mut o = SegmentOptions::default();
+    o.band = band_options(&args.band);
+    o.k = args.k.parse().map_err(input)?;
+    o.method = method_options(&args.method);
+    o.hierarchy = args.hierarchy;
+    o.gap_rule = match args.gap_rule {
         GapRuleArg::Default => GapRule::default(),
         GapRuleArg::Absolute => GapRule::Absolute,
         GapRuleArg::Relative => GapRule::Relative,
     };
-    if args.gap_rule == GapRuleArg::Relative {
-        c.k_range = (3, 20);
-    }
-    c.embedding = match args.embedding {
+    o.embedding = match args.embedding {
         EmbeddingArg::Paper => EmbeddingKind::Paper,
         EmbeddingArg::Scaled => EmbeddingKind::Scaled,
     };
-    c.hierarchy = args.hierarchy;
-    crate::commands::options::apply_method(&args.method, &mut c)?;
-    c.refine.tol = args.tol;
-    Ok(c)
+    o.tol = args.tol;
+    o.config().map_err(input)
 }
 
 /// Face labels of one level in the numbering of the input file.
