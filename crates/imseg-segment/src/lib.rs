@@ -34,6 +34,7 @@ pub mod pipeline;
 mod pipeline_error;
 pub mod refine;
 pub mod reorder;
+pub mod report;
 pub mod scale;
 pub mod timing;
 

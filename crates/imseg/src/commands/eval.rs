@@ -4,15 +4,16 @@
 //! The labels refer to the faces of the mesh file *as read* (PSB `.seg` files have one line per
 //! face of the `.off`), so the metrics are computed on the uncleaned input soup: its face areas
 //! weight the Hamming distance, its edges carry the cut distances. The definitions and the
-//! benchmark's weighting are documented in `imseg_segment::metrics`; the mean over the truths
-//! is `evaluate_many` (Cut Discrepancy averaged over the truths where it is defined).
+//! benchmark's weighting are documented in `imseg_segment::metrics`; the scores against each
+//! truth and their mean (Cut Discrepancy averaged over the truths where it is defined) are
+//! `imseg_segment::report::evaluation`'s.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use imseg_halfedge::TriangleSoup;
-use imseg_segment::labels::split_edge_connected;
-use imseg_segment::metrics::{Metrics, evaluate, evaluate_many};
+use imseg_segment::metrics::Metrics;
+use imseg_segment::report::evaluation;
 use serde_json::json;
 
 use crate::cli::EvalArgs;
@@ -25,52 +26,48 @@ pub fn run(args: &EvalArgs) -> CmdResult {
     let file =
         imseg_halfedge::io::read_path_as(&args.mesh, None).map_err(|e| Failure::Input(e.into()))?;
     let mesh = &file.soup;
-    let mut pred = read_labels(&args.pred, &args.mesh, mesh.n_faces(), file.faces)?;
-    if !args.no_component_split {
-        pred = split_edge_connected(&mesh.triangles, &pred)
-            .input_err(format!("{}: cannot evaluate", args.mesh.display()))?
-            .0;
-    }
+    let pred = read_labels(&args.pred, &args.mesh, mesh.n_faces(), file.faces)?;
     let truths: Vec<Vec<u32>> = args
         .truths
         .iter()
         .map(|t| read_labels(t, &args.mesh, mesh.n_faces(), file.faces))
         .collect::<CmdResult<_>>()?;
-    let per_truth: Vec<Metrics> = truths
-        .iter()
-        .map(|t| evaluate(&mesh.positions, &mesh.triangles, &pred, t))
-        .collect::<Result<_, _>>()
-        .input_err(format!("{}: cannot evaluate", args.mesh.display()))?;
-    let mean = evaluate_many(&mesh.positions, &mesh.triangles, &pred, &truths)
-        .input_err(format!("{}: cannot evaluate", args.mesh.display()))?;
-    let rows: Vec<Row> = args
-        .truths
-        .iter()
-        .zip(&truths)
-        .zip(&per_truth)
-        .map(|((path, labels), m)| Row {
-            path: path.clone(),
-            segments: count_segments(labels),
-            metrics: *m,
-        })
-        .collect();
+    let scored = evaluation(
+        &mesh.positions,
+        &mesh.triangles,
+        &pred,
+        &truths,
+        !args.no_component_split,
+    )
+    .input_err(format!("{}: cannot evaluate", args.mesh.display()))?;
     if args.json {
-        print_json(&json!({
-            "mesh": args.mesh.display().to_string(),
-            "faces": mesh.n_faces(),
-            "pred": args.pred.display().to_string(),
-            "pred_segments": count_segments(&pred),
-            "component_split": !args.no_component_split,
-            "truths": rows.iter().map(|r| {
-                let mut v = metrics_json(&r.metrics);
-                v["file"] = json!(r.path.display().to_string());
-                v["segments"] = json!(r.segments);
-                v
-            }).collect::<Vec<_>>(),
-            "mean": metrics_json(&mean),
-        }))?;
+        let mut report = serde_json::to_value(&scored).runtime_err("cannot encode the report")?;
+        report["mesh"] = json!(args.mesh.display().to_string());
+        report["pred"] = json!(args.pred.display().to_string());
+        if let Some(rows) = report["truths"].as_array_mut() {
+            for (row, path) in rows.iter_mut().zip(&args.truths) {
+                row["file"] = json!(path.display().to_string());
+            }
+        }
+        print_json(&report)?;
     } else {
-        print_text(&human(args, mesh, count_segments(&pred), &rows, &mean))?;
+        let rows: Vec<Row> = args
+            .truths
+            .iter()
+            .zip(&scored.truths)
+            .map(|(path, t)| Row {
+                path: path.clone(),
+                segments: t.segments,
+                metrics: t.metrics,
+            })
+            .collect();
+        print_text(&human(
+            args,
+            mesh,
+            scored.pred_segments,
+            &rows,
+            &scored.mean,
+        ))?;
     }
     Ok(())
 }
@@ -114,13 +111,7 @@ pub fn read_labels(
     Ok(labels)
 }
 
-/// The number of distinct labels.
-pub fn count_segments(labels: &[u32]) -> usize {
-    let mut sorted = labels.to_vec();
-    sorted.sort_unstable();
-    sorted.dedup();
-    sorted.len()
-}
+pub use imseg_segment::report::count_segments;
 
 /// The metrics as a JSON object with the field names of [`Metrics`] (Cut Discrepancy `null`
 /// when undefined).

@@ -4,12 +4,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use imseg_halfedge::io::{PlyOptions, write_ply, write_seg};
-use imseg_halfedge::palette::{label_colors, palette};
+use imseg_halfedge::palette::label_colors;
 use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::options::SegmentOptions;
+use imseg_segment::report::{MeshCounts, SegmentReport, largest_residual};
 use imseg_segment::{Level, SegmentConfig, Segmentation, input_face_labels, segment};
-use serde_json::json;
 
 use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
 use crate::commands::options::{band_options, check_proxy, method_options};
@@ -117,24 +117,16 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         write_picture(&guard, p, &loaded.input, &input_labels[0], &args.picture)?;
     }
     let index_map = parts.write(&guard, &mesh_path, &loaded.input, &input_labels[0])?;
-    let mut report = report(&result, &loaded, &input_labels);
+    let mut report = report(&result, &loaded, &input_labels, args.tol)?;
     if let Some(map) = index_map {
         // The way back from the per-part files to the input, as in --index-map.
         report["index_map"] = map;
     }
     // A tolerance below what f64 arithmetic reaches is not refused: the solve does its best,
-    // and both the report and stderr say that the tolerance was not met.
-    // With --prolongated-band nothing is refined and the residuals are unknown (NaN): the
-    // report says null rather than claiming the tolerance.
-    let refined = result.residuals.iter().all(|r| !r.is_nan());
-    let worst = result.residuals.iter().copied().fold(0.0, f64::max);
-    let tolerance_met = worst <= args.tol;
-    report["tolerance_met"] = if refined {
-        json!(tolerance_met)
-    } else {
-        serde_json::Value::Null
-    };
-    if refined && !tolerance_met {
+    // and both the report (`tolerance_met`) and stderr say that the tolerance was not met.
+    // With --prolongated-band nothing is refined and the residuals are unknown: the report
+    // says null rather than claiming the tolerance, and there is nothing to warn about.
+    if let Some(worst) = largest_residual(&result).filter(|&w| w > args.tol) {
         note(&format!(
             "imseg: warning: --tol {:e} was not reached: the largest residual of the \
              eigenpairs is {worst:.1e} (f64 arithmetic rarely gets below about 1e-12)",
@@ -279,50 +271,20 @@ fn write_coloured_ply(guard: &Guard, path: &Path, loaded: &Loaded, labels: &[u32
     guard.write(path, |w| write_ply(w, &loaded.input, &options))
 }
 
-fn report(r: &Segmentation, loaded: &Loaded, input_labels: &[Vec<u32>]) -> serde_json::Value {
-    let values = r.band.eigenvalues();
-    let gaps: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
-    json!({
-        "file": loaded.path.display().to_string(),
-        "vertices": loaded.soup.n_vertices(),
-        "faces": loaded.soup.n_faces(),
-        "input_vertices": loaded.input_vertices,
-        "input_faces": loaded.input_faces,
-        "proxy": r.band.proxy.as_ref().map(|d| json!({
-            "vertices": d.positions.len(),
-            "faces": d.triangles.len(),
-            "max_error_relative": d.report.max_error_relative,
-        })),
-        "proxy_vertices": r.band.proxy.as_ref().map(|d| d.positions.len()),
-        "band": values,
-        "band_residuals": r.band.pairs.residuals,
-        "gaps": gaps,
-        "zero_eigenvalues": r.n_zero_eigenvalues,
-        "candidates": r.candidates.iter().map(|c| json!({"k": c.k, "score": c.score, "gap": c.gap})).collect::<Vec<_>>(),
-        "chosen_k": r.chosen_k,
-        "method": if r.parts.is_some() { "parts" } else { "kmeans" },
-        // The parts stages: over-segmentation, snapping energies, pieces and every merge.
-        "parts": r.parts,
-        "refinement": r.refinement,
-        "eigenvalues": r.eigenvalues,
-        "residuals": r.residuals,
-        "levels": r.levels.iter().zip(input_labels).map(|(l, labels)| json!({
-            "k": l.k,
-            "segments": l.n_segments,
-            "segment_sizes": l.segment_sizes,
-            // The RGB colour of each segment in the PLY and PNG outputs.
-            "segment_colors": palette(l.n_segments),
-            "input_faces_labelled": labels.len(),
-            "kmeans_iterations": l.kmeans_iterations,
-            "kmeans_converged": l.kmeans_converged,
-            "faces_moved": l.faces_moved,
-            "islands_merged": l.islands_merged,
-            "labels_split_by_component": l.labels_split_by_component,
-        })).collect::<Vec<_>>(),
-        "segment_sizes": r.levels[0].segment_sizes,
-        "timings": r.timings.0.iter().map(|(s, t)| json!({"stage": s, "seconds": t})).collect::<Vec<_>>(),
-        "total_seconds": r.wall_seconds,
-    })
+/// The library's report of `r` as JSON.
+fn report(
+    r: &Segmentation,
+    loaded: &Loaded,
+    input_labels: &[Vec<u32>],
+    tol: f64,
+) -> CmdResult<serde_json::Value> {
+    let counts = MeshCounts::new(
+        Some(loaded.path.display().to_string()),
+        (loaded.input_vertices, loaded.input_faces),
+        (loaded.soup.n_vertices(), loaded.soup.n_faces()),
+    );
+    serde_json::to_value(SegmentReport::new(r, &counts, input_labels, tol))
+        .runtime_err("cannot encode the report")
 }
 
 fn human(r: &Segmentation, loaded: &Loaded) -> String {

@@ -2,14 +2,13 @@
 
 use std::fmt::Write as _;
 
-use imseg_segment::gaps::{GapRule, rank_gaps};
-use imseg_segment::{Band, compute_band};
-use serde_json::json;
+use imseg_segment::report::{MeshCounts, SpectrumReport};
+use imseg_segment::{Band, BandConfig, compute_band};
 
 use crate::cli::SpectrumArgs;
 use crate::commands::options::{band_config, check_proxy, operator};
 use crate::commands::{mesh_failure, print_json, print_text};
-use crate::failure::{CmdResult, input};
+use crate::failure::{Classify, CmdResult, input};
 use crate::load::load;
 use crate::output::Guard;
 use crate::plot::{Panel, Series, render};
@@ -42,7 +41,12 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
         compute_band(&loaded.soup.positions, &loaded.soup.triangles, &config)
             .map_err(|e| mesh_failure(e, &loaded))?
     };
-    let report = report(&band, n, loaded.soup.n_faces(), args);
+    let counts = MeshCounts::new(
+        Some(args.mesh.display().to_string()),
+        (loaded.input_vertices, loaded.input_faces),
+        (n, loaded.soup.n_faces()),
+    );
+    let report = report(&band, &counts, &config)?;
     if let Some(p) = &args.plot {
         let svg = plot(&band, &report, &crate::plot::file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
@@ -56,44 +60,16 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     Ok(())
 }
 
-/// The JSON report: at least `vertices`, `eigenvalues` (ascending) and `residuals`.
-fn report(
-    band: &Band,
-    n_vertices: usize,
-    n_faces: usize,
-    args: &SpectrumArgs,
-) -> serde_json::Value {
-    let values = band.eigenvalues();
-    let gaps: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
-    let candidates = rank_gaps(values, GapRule::default(), (2, 20)).unwrap_or_default();
-    let proxy = band.proxy.as_ref().map(|d| {
-        json!({
-            "vertices": d.positions.len(),
-            "faces": d.triangles.len(),
-            "max_error_relative": d.report.max_error_relative,
-            "target_reached": d.report.target_reached,
-        })
-    });
-    json!({
-        "file": args.mesh.display().to_string(),
-        "vertices": n_vertices,
-        "faces": n_faces,
-        "operator": format!("{:?}", args.operator).to_lowercase(),
-        "mass": format!("{:?}", args.band.mass).to_lowercase(),
-        "solved_vertices": band.solved_vertices,
-        "proxy": proxy,
-        "eigenvalues": values,
-        "residuals": band.pairs.residuals,
-        "n_converged": band.pairs.n_converged,
-        "gaps": gaps,
-        "candidates": candidates.iter().take(10).map(|c| json!({"k": c.k, "score": c.score, "gap": c.gap})).collect::<Vec<_>>(),
-        "solver": {
-            "sigma": band.pairs.stats.sigma,
-            "operator_applications": band.pairs.stats.operator_applications,
-            "restarts": band.pairs.stats.restarts,
-        },
-        "timings": band.timings.0.iter().map(|(s, t)| json!({"stage": s, "seconds": t})).collect::<Vec<_>>(),
-    })
+/// The library's report of the band as JSON: at least `vertices`, `eigenvalues` (ascending)
+/// and `residuals`.
+fn report(band: &Band, counts: &MeshCounts, config: &BandConfig) -> CmdResult<serde_json::Value> {
+    serde_json::to_value(SpectrumReport::new(
+        band,
+        counts,
+        config.operator,
+        config.mass,
+    ))
+    .runtime_err("cannot encode the report")
 }
 
 fn human(r: &serde_json::Value) -> String {
