@@ -5,10 +5,11 @@
 use std::time::Instant;
 
 use imseg_decimate::{DecimateConfig, Decimation, Decimator, Target, decimate_triangles};
-use imseg_lanczos::{EigenError, Eigenpairs, LanczosConfig, Mass, lanczos};
+use imseg_lanczos::{Block, EigenError, Eigenpairs, LanczosConfig, Mass, lanczos};
 use imseg_laplacian::{
     LaplacianConfig, MassKind, combinatorial_laplacian, operators, paper_operator,
 };
+use rayon::prelude::*;
 
 use crate::pipeline_error::PipelineError;
 use crate::timing::Timings;
@@ -108,6 +109,31 @@ impl Band {
     #[must_use]
     pub fn eigenvalues(&self) -> &[f64] {
         &self.pairs.eigenvalues
+    }
+
+    /// The first `k` eigenvectors (at most the band) on the full mesh: carried from the proxy
+    /// by its prolongation (`P Φ`, #V_full by k; neither refined nor re-orthonormalized, so
+    /// only approximately M-orthonormal), or the band's own vectors when it was solved on the
+    /// mesh itself.
+    #[must_use]
+    pub fn full_resolution_vectors(&self, k: usize) -> Block {
+        let k = k.min(self.pairs.eigenvectors.n_cols());
+        let Some(proxy) = &self.proxy else {
+            return self.pairs.eigenvectors.columns(0, k);
+        };
+        let p = &proxy.prolongation;
+        let n = p.rows();
+        let mut out = Block::zeros(n, k);
+        out.as_mut_slice()
+            .par_chunks_mut(n.max(1))
+            .enumerate()
+            .for_each(|(j, col)| {
+                let coarse = self.pairs.eigenvectors.col(j);
+                for (i, row) in p.outer_iterator().enumerate() {
+                    col[i] = row.iter().map(|(c, &w)| w * coarse[c]).sum();
+                }
+            });
+        out
     }
 }
 

@@ -37,6 +37,7 @@ pub mod reorder;
 pub mod report;
 pub mod scale;
 pub mod timing;
+pub mod to_input;
 
 pub use band::{Band, BandConfig, Operator, compute_band};
 pub use error::SegmentError;

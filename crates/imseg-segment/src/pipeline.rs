@@ -380,24 +380,10 @@ fn prolongated_pairs(band: &Band, k: usize) -> Eigenpairs {
     let mut pairs = band.pairs.clone();
     pairs.eigenvalues.truncate(k);
     pairs.residuals.truncate(k);
-    pairs.eigenvectors = pairs.eigenvectors.columns(0, k);
-    let Some(proxy) = &band.proxy else {
-        return pairs;
-    };
-    let p = &proxy.prolongation;
-    let n = p.rows();
-    let mut out = Block::zeros(n, k);
-    out.as_mut_slice()
-        .par_chunks_mut(n.max(1))
-        .enumerate()
-        .for_each(|(j, col)| {
-            let coarse = band.pairs.eigenvectors.col(j);
-            for (i, row) in p.outer_iterator().enumerate() {
-                col[i] = row.iter().map(|(c, &w)| w * coarse[c]).sum();
-            }
-        });
-    pairs.eigenvectors = out;
-    pairs.residuals = vec![f64::NAN; pairs.residuals.len()];
+    pairs.eigenvectors = band.full_resolution_vectors(k);
+    if band.proxy.is_some() {
+        pairs.residuals = vec![f64::NAN; pairs.residuals.len()];
+    }
     pairs
 }
 
