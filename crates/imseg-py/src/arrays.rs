@@ -55,7 +55,8 @@ fn rows_f64<T: Element + Copy + Into<f64>>(
     let view = typed
         .try_readonly()
         .map_err(|e| PyValueError::new_err(format!("vertices cannot be read: {e}")))?;
-    if let Ok(flat) = view.as_slice() {
+    // `as_slice` also accepts Fortran order, whose memory is not row by row.
+    if let (true, Ok(flat)) = (arr.is_c_contiguous(), view.as_slice()) {
         return Ok(flat
             .chunks_exact(3)
             .map(|r| [r[0].into(), r[1].into(), r[2].into()])
@@ -128,9 +129,11 @@ fn indices<T: Index>(
         .try_readonly()
         .map_err(|e| PyValueError::new_err(format!("{name} cannot be read: {e}")))?;
     let convert = |(i, x): (usize, &T)| x.index().map_err(|bad| (i, bad));
-    Ok(match view.as_slice() {
-        Ok(flat) => flat.iter().enumerate().map(convert).collect(),
-        Err(_) => view.as_array().iter().enumerate().map(convert).collect(),
+    // `as_slice` also accepts Fortran order, whose memory is not row by row; `iter` walks
+    // the logical (row-major) order whatever the strides.
+    Ok(match (arr.is_c_contiguous(), view.as_slice()) {
+        (true, Ok(flat)) => flat.iter().enumerate().map(convert).collect(),
+        _ => view.as_array().iter().enumerate().map(convert).collect(),
     })
 }
 

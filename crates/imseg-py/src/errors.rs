@@ -21,8 +21,9 @@ pyo3::create_exception!(
     imseg,
     ConvergenceError,
     PyRuntimeError,
-    "A numerical computation failed: an eigen-solve did not converge or a factorization broke \
-     down. The input was valid; the message names the stage and the mesh (proxy or full)."
+    "A numerical computation failed: an eigen-solve did not converge or a factorization\n\
+     broke down. The input was valid; the message names the stage and the mesh (proxy or\n\
+     full)."
 );
 
 /// Why a call failed, without the interpreter: computations return it from inside
