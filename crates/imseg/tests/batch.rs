@@ -1,6 +1,8 @@
 //! `imseg eval`, `imseg batch` and `imseg batch-report` through the binary: metrics of a
 //! segmentation against itself, label-count errors, a PSB-like folder segmented with
-//! `-k from-gt`, resuming, sharding, merging the shards and recording failures.
+//! `-k from-gt`, resuming, sharding, merging the shards and recording failures; and the
+//! cluster and big-machine scripts (`scripts/slurm-batch.sh`, `scripts/parallel-batch.sh`)
+//! running four shards at once into one folder.
 
 mod common;
 
@@ -280,6 +282,144 @@ fn batch_segments_a_psb_folder_resumes_shards_and_reports() {
     let mean = |l: &serde_json::Value| l["metrics"]["rand_index_error"].as_f64().unwrap();
     let overall = v["overall"]["mean"]["rand_index_error"].as_f64().unwrap();
     assert!((overall - (mean(human) + mean(cup)) / 2.0).abs() < 1e-12);
+}
+
+/// A PSB-like folder of eight ellipsoids of different resolutions (two per category of ids
+/// 1, 21, 41, 61), each with truths of 2 and 3 segments along x.
+fn psb_eight(root: &Path) {
+    std::fs::create_dir_all(root.join("off")).unwrap();
+    for (i, id) in [1, 2, 21, 22, 41, 42, 61, 62].into_iter().enumerate() {
+        let (off, cx) = ellipsoid(8 + i, 10 + i);
+        std::fs::write(root.join("off").join(format!("{id}.off")), off).unwrap();
+        let seg = root.join("seg").join(id.to_string());
+        std::fs::create_dir_all(&seg).unwrap();
+        let two = cx.iter().map(|&x| u32::from(x > 0.0));
+        let three = cx.iter().map(|&x| u32::from(x > -1.0) + u32::from(x > 1.0));
+        std::fs::write(seg.join(format!("{id}_0.seg")), seg_text(two)).unwrap();
+        std::fs::write(seg.join(format!("{id}_1.seg")), seg_text(three)).unwrap();
+    }
+}
+
+/// `batch-report --json` of `dir` less what differs between runs: the folder names and the
+/// wall times.
+fn report_without_times(dir: &Path) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.retain(|k, _| k != "dirs" && !k.contains("seconds"));
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let (code, stdout, err) = run(imseg().args(["batch-report", "--json"]).arg(dir));
+    assert_eq!(code, 0, "{err}");
+    let mut v = json(&stdout);
+    strip(&mut v);
+    v
+}
+
+fn script(name: &str) -> std::process::Command {
+    let mut c = std::process::Command::new("bash");
+    c.arg(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scripts")
+            .join(name),
+    )
+    .env("IMSEG", env!("CARGO_BIN_EXE_imseg"))
+    .env("RAYON_NUM_THREADS", "1");
+    c
+}
+
+#[test]
+fn four_concurrent_shards_into_one_folder_report_as_one_process() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("psb");
+    psb_eight(&data);
+    let one = tmp.path().join("one");
+    let (code, _, err) = run(imseg()
+        .arg("batch")
+        .arg(&data)
+        .arg("--out")
+        .arg(&one)
+        .args(["-k", "from-gt"]));
+    assert_eq!(code, 0, "{err}");
+    let expected = report_without_times(&one);
+    assert_eq!(expected["overall"]["models"], 8, "{expected}");
+    let same_outputs = |dir: &Path, how: &str| {
+        assert_eq!(report_without_times(dir), expected, "{how}");
+        for id in [1, 2, 21, 22, 41, 42, 61, 62] {
+            let seg = format!("{id}.seg");
+            assert_eq!(
+                std::fs::read(dir.join(&seg)).unwrap(),
+                std::fs::read(one.join(&seg)).unwrap(),
+                "{how}: {seg}"
+            );
+        }
+    };
+
+    // Four Slurm array tasks at once (as the scheduler starts them), then the report job.
+    let slurm = tmp.path().join("slurm");
+    let tasks: Vec<_> = (0..4)
+        .map(|i| {
+            script("slurm-batch.sh")
+                .args(["shard"])
+                .arg(&data)
+                .arg(&slurm)
+                .args(["--", "-k", "from-gt"])
+                .env("SLURM_ARRAY_TASK_ID", i.to_string())
+                .env("SLURM_ARRAY_TASK_COUNT", "4")
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .expect("bash runs")
+        })
+        .collect();
+    for t in tasks {
+        let out = t.wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let (code, stdout, err) = run(script("slurm-batch.sh").arg("report").arg(&slurm));
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("overall") && slurm.join("report.json").is_file());
+    same_outputs(&slurm, "slurm array");
+
+    // One big machine: GNU parallel when installed, and the xargs fallback in any case.
+    let runners: &[&str] = if std::process::Command::new("parallel")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+    {
+        &["parallel", "xargs"]
+    } else {
+        eprintln!(
+            "GNU parallel is not installed: only the xargs -P runner of parallel-batch.sh is tested"
+        );
+        &["xargs"]
+    };
+    for runner in runners {
+        let dir = tmp.path().join(runner);
+        let (code, _, err) = run(script("parallel-batch.sh")
+            .arg(&data)
+            .arg(&dir)
+            .args(["4", "--", "-k", "from-gt"])
+            .env("RUNNER", runner));
+        assert_eq!(code, 0, "{runner}: {err}");
+        assert!(
+            err.contains(if *runner == "parallel" {
+                "GNU parallel"
+            } else {
+                "xargs -P"
+            }),
+            "{err}"
+        );
+        same_outputs(&dir, runner);
+    }
 }
 
 #[test]
