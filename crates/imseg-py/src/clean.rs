@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::Outcome;
-use crate::{arrays, choices};
+use crate::{arrays, choices, threads};
 
 /// Cleans a triangle mesh as segment, spectrum and decimate do before they start: faces
 /// that repeat a vertex or have (near) zero area and duplicate faces are dropped, edges of
@@ -39,8 +39,9 @@ pub fn clean<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyDict>)> {
     let soup = arrays::soup(vertices, faces)?;
     let config = choices::clean_config(weld, reject_non_manifold);
-    let Cleaned { soup, report: r } =
-        py.detach(|| -> Outcome<Cleaned> { Ok(clean_soup(&soup, &config)?) })?;
+    let Cleaned { soup, report: r } = threads::compute(py, || -> Outcome<Cleaned> {
+        Ok(clean_soup(&soup, &config)?)
+    })?;
     let TriangleSoup {
         positions,
         triangles,

@@ -5,7 +5,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::errors::{Failure, Outcome};
-use crate::{arrays, json};
+use crate::{arrays, json, threads};
 
 /// The Princeton Segmentation Benchmark metrics of predicted face labels against one or
 /// more ground truths, as `imseg eval` computes them: 1 - Rand Index, Hamming distance (with
@@ -45,7 +45,7 @@ pub fn evaluate<'py>(
     if truths.is_empty() {
         return Err(Failure::input("truths is empty: at least one ground truth is needed").into());
     }
-    let scored = py.detach(|| -> Outcome<serde_json::Value> {
+    let scored = threads::compute(py, || -> Outcome<serde_json::Value> {
         let e = evaluation(
             &soup.positions,
             &soup.triangles,

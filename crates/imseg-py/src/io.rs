@@ -9,8 +9,8 @@ use imseg_halfedge::io::{
 use imseg_halfedge::palette::label_colors;
 use pyo3::prelude::*;
 
-use crate::arrays;
 use crate::errors::{Failure, Outcome};
+use crate::{arrays, threads};
 
 /// Reads a triangle mesh: OBJ, OFF, PLY (ASCII or binary) or STL, optionally gzip-compressed
 /// (`.gz`), the format told by the file name as `imseg` does.
@@ -26,7 +26,7 @@ pub fn read<'py>(
     py: Python<'py>,
     path: PathBuf,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let soup = py.detach(|| -> Outcome<TriangleSoup> {
+    let soup = threads::compute(py, || -> Outcome<TriangleSoup> {
         Ok(imseg_halfedge::io::read_path_as(&path, None)?.soup)
     })?;
     let faces = arrays::triangles_array(py, &soup.triangles);
@@ -61,7 +61,7 @@ pub fn write(
     let labels = face_labels
         .map(|l| arrays::labels(l, "face_labels", soup.n_faces()))
         .transpose()?;
-    py.detach(|| write_file(&path, &soup, labels.as_deref()))?;
+    threads::compute(py, || write_file(&path, &soup, labels.as_deref()))?;
     Ok(())
 }
 

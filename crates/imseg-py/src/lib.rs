@@ -2,8 +2,9 @@
 //! the library crates.
 //!
 //! Every function converts its arrays once ([`arrays`]), parses its keywords into the
-//! library's option types ([`choices`]; `imseg_segment::options` checks them), releases the
-//! GIL for the computation, and maps errors in one place ([`errors`]). The functions are the
+//! library's option types ([`choices`]; `imseg_segment::options` checks them), computes with
+//! the GIL released on a rayon pool that survives `fork` ([`threads`]), and maps errors in
+//! one place ([`errors`]). The functions are the
 //! library calls `imseg`'s commands make, in the same order; what they compute, and how it
 //! is reported, lives in the libraries (`imseg_segment::report`, `imseg_segment::to_input`),
 //! so the Python results equal the command line's.
@@ -20,6 +21,7 @@ mod operators;
 mod results;
 mod segment;
 mod spectrum;
+mod threads;
 
 use pyo3::prelude::*;
 

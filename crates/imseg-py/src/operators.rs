@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 use sprs::CsMat;
 
 use crate::errors::{Outcome, missing_package};
-use crate::{arrays, choices};
+use crate::{arrays, choices, threads};
 
 /// `scipy.sparse`, or an ImportError saying what needs it.
 fn scipy_sparse<'py>(py: Python<'py>, what: &str) -> PyResult<Bound<'py, PyModule>> {
@@ -68,7 +68,7 @@ pub fn laplacian<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let sparse = scipy_sparse(py, "imseg.laplacian")?;
     let soup = arrays::soup(vertices, faces)?;
-    let ops = py.detach(|| -> Outcome<Operators> {
+    let ops = threads::compute(py, || -> Outcome<Operators> {
         Ok(operators(
             &soup.positions,
             &soup.triangles,
@@ -109,7 +109,8 @@ pub fn decimate<'py>(
     let sparse = scipy_sparse(py, "imseg.decimate")?;
     let soup = arrays::soup(vertices, faces)?;
     let clean_config = choices::clean_config(weld, reject_non_manifold);
-    let (coarse, p) = py.detach(|| run_decimate(&soup, &clean_config, target, decimator))?;
+    let (coarse, p) =
+        threads::compute(py, || run_decimate(&soup, &clean_config, target, decimator))?;
     let faces = arrays::triangles_array(py, &coarse.triangles);
     Ok((
         arrays::positions_array(py, coarse.positions),

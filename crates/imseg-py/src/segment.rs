@@ -16,7 +16,7 @@ use pyo3::types::PyList;
 
 use crate::errors::{Failure, Outcome};
 use crate::results::make;
-use crate::{arrays, choices, json};
+use crate::{arrays, choices, json, threads};
 
 fn d() -> SegmentOptions {
     SegmentOptions::default()
@@ -99,7 +99,7 @@ pub fn segment<'py>(
     o.tol = tol;
     let config = o.config().map_err(Failure::from)?;
     let clean_config = choices::clean_config(weld, reject_non_manifold);
-    let done = py.detach(|| run(&soup, &clean_config, &config))?;
+    let done = threads::compute(py, || run(&soup, &clean_config, &config))?;
     done.into_python(py)
 }
 

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 
 use crate::errors::{Failure, Outcome};
 use crate::results::make;
-use crate::{arrays, choices, json};
+use crate::{arrays, choices, json, threads};
 
 fn d() -> BandOptions {
     BandOptions::default()
@@ -71,7 +71,7 @@ pub fn spectrum<'py>(
     let mut config = o.config().map_err(Failure::from)?;
     config.operator = operator;
     let clean_config = choices::clean_config(weld, reject_non_manifold);
-    let done = py.detach(|| run(&soup, &clean_config, &config, vectors))?;
+    let done = threads::compute(py, || run(&soup, &clean_config, &config, vectors))?;
     let eigenvectors = match done.vectors {
         Some((n, k, values)) => arrays::column_major_array(py, n, k, values),
         None => py.None().into_bound(py),

@@ -69,3 +69,27 @@ def test_the_gil_is_released_while_segmenting(cat):
     # Holding the GIL for the whole call would leave the counter at (almost) nothing; it
     # ticks at most once a millisecond, so ask for a tenth of that.
     assert during > 0.1 * elapsed * 1000, (during, elapsed)
+
+
+def _labels(mesh):
+    import imseg
+
+    return imseg.segment(*mesh, k=4).face_labels
+
+
+def test_process_pools_give_the_same_labels_fork_included():
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    meshes = [torus(), torus(n=50)]
+    # The parent has used imseg (and so its worker threads) before it forks: a forked child
+    # must start threads of its own rather than wait for its parent's.
+    expected = [_labels(m) for m in meshes]
+    for method in ("fork", "spawn"):
+        if method not in multiprocessing.get_all_start_methods():
+            continue
+        with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context(method)) as pool:
+            futures = [pool.submit(_labels, m) for m in meshes]
+            got = [f.result(timeout=300) for f in futures]
+        for a, b in zip(expected, got):
+            np.testing.assert_array_equal(a, b)
