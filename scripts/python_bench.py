@@ -15,7 +15,8 @@ the Python peer, and threads against processes over a folder of meshes.
     scripts/python_bench.py peer [--reps N] [--k K] [MESH...]
         ../shared/peers/pyseg.py's run() and imseg.read + imseg.segment in this interpreter,
         same proxy (2000) and k, alternated; single-threaded BLAS/OpenMP for the peer as in
-        its RESULTS.md. Needs the peer's packages (../shared/peers/requirements.txt).
+        its RESULTS.md. Needs the peer's packages (../shared/peers/requirements.txt; with
+        scikit-sparse the peer solves with CHOLMOD, the table says which solver it used).
 
     scripts/python_bench.py pool [--workers W] [--k K] [DIR]
         imseg.segment mapped over every mesh of DIR (default ../shared/data/psb_dev/off, the
@@ -103,17 +104,18 @@ def peer(args):
 
     print(f"## imseg against pyseg.py in one interpreter, --proxy 2000, k = {args.k} ({args.reps} alternated runs, medians; load {loadavg()})")
     print()
-    print("| mesh | #V | pyseg s | imseg (read + segment) s | imseg segment s | peer / imseg |")
-    print("|---|---:|---:|---:|---:|---:|")
+    print("| mesh | #V | peer solver | pyseg s | imseg (read + segment) s | imseg segment s | peer / imseg |")
+    print("|---|---:|---|---:|---:|---:|---:|")
     parser = pyseg.build_parser()
     for mesh in args.meshes:
         with tempfile.TemporaryDirectory() as tmp:
             peer_args = [str(mesh), "--k", str(args.k), "--proxy", "2000", "--quiet", "--json", os.path.join(tmp, "t.json")]
-            theirs, ours, ours_seg, n = [], [], [], 0
+            theirs, ours, ours_seg, n, solver = [], [], [], 0, "?"
             for _ in range(args.reps):
                 t = time.perf_counter()
-                pyseg.run(parser.parse_args(peer_args))
+                info, _, _ = pyseg.run(parser.parse_args(peer_args))
                 theirs.append(time.perf_counter() - t)
+                solver = info.get("solver", "?")
                 t = time.perf_counter()
                 V, F = imseg.read(mesh)
                 t2 = time.perf_counter()
@@ -122,7 +124,7 @@ def peer(args):
                 ours.append(time.perf_counter() - t)
                 n = len(V)
         a, b, c = median(theirs), median(ours), median(ours_seg)
-        print(f"| {Path(mesh).name} | {n} | {a:.3f} | {b:.3f} | {c:.3f} | {a / b:.1f}x |")
+        print(f"| {Path(mesh).name} | {n} | {solver} | {a:.3f} | {b:.3f} | {c:.3f} | {a / b:.1f}x |")
 
 
 def _init_worker(threads):
