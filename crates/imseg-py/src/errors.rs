@@ -38,6 +38,9 @@ pub enum Failure {
     NotFound(String),
     /// Any other failure to read or write a file: `OSError`.
     Os(String),
+    /// Something that cannot happen with any input (a report that does not encode):
+    /// `RuntimeError`.
+    Internal(String),
 }
 
 /// `Result` with a [`Failure`].
@@ -57,6 +60,7 @@ impl From<Failure> for PyErr {
             Failure::Numerical(m) => ConvergenceError::new_err(m),
             Failure::NotFound(m) => PyFileNotFoundError::new_err(m),
             Failure::Os(m) => PyOSError::new_err(m),
+            Failure::Internal(m) => PyRuntimeError::new_err(m),
         }
     }
 }
@@ -164,7 +168,7 @@ impl From<WriteError> for Failure {
 
 impl From<serde_json::Error> for Failure {
     fn from(e: serde_json::Error) -> Self {
-        Failure::Os(format!("cannot encode the report: {e}"))
+        Failure::Internal(format!("cannot encode the report: {e}"))
     }
 }
 

@@ -208,7 +208,7 @@ impl Done {
         let first = levels
             .first()
             .cloned()
-            .ok_or_else(|| Failure::Numerical("the segmentation has no level".into()))?;
+            .ok_or_else(|| Failure::Internal("the segmentation has no level".into()))?;
         make(
             py,
             "Segmentation",

@@ -6,8 +6,10 @@
 //! by process id, so a forked child builds a fresh one on its first call. Its size is
 //! rayon's default: `RAYON_NUM_THREADS`, else the number of cores.
 
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::{Arc, Mutex, PoisonError};
 
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
@@ -34,14 +36,30 @@ fn pool() -> Outcome<Arc<ThreadPool>> {
     let pool = ThreadPoolBuilder::new()
         .thread_name(|i| format!("imseg-{i}"))
         .build()
-        .map_err(|e| Failure::Os(format!("cannot start the worker threads: {e}")))?;
+        .map_err(|e| Failure::Internal(format!("cannot start the worker threads: {e}")))?;
     let pool = Arc::new(pool);
     *slot = Some((pid, Arc::clone(&pool)));
     Ok(pool)
 }
 
-/// Runs `f` on this process's pool with the GIL released.
+/// Runs `f` on this process's pool with the GIL released. A panic (a bug: the libraries
+/// refuse bad input with errors) becomes a `RuntimeError` instead of PyO3's
+/// `PanicException`, which derives from `BaseException` and so would escape the
+/// `except Exception` of a loop over many meshes.
 pub fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> Outcome<T> + Send) -> PyResult<T> {
     let pool = pool()?;
-    Ok(py.detach(|| pool.install(f))?)
+    let outcome = py.detach(|| catch_unwind(AssertUnwindSafe(|| pool.install(f))));
+    match outcome {
+        Ok(result) => Ok(result?),
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(PyRuntimeError::new_err(format!(
+                "internal error in imseg (please report it with the input): {what}"
+            )))
+        }
+    }
 }
