@@ -172,6 +172,25 @@ pub fn bounding_box(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
     (lo, hi)
 }
 
+/// Vertices whose position another vertex has too, bit for bit (`-0.0` and `0.0` apart): how
+/// many vertices exact welding could join, e.g. the corners of an STL file or a soup split
+/// along its seams. O(#V log #V).
+#[must_use]
+pub fn shared_positions(positions: &[[f64; 3]]) -> usize {
+    let mut keys: Vec<[u64; 3]> = positions.iter().map(|p| p.map(f64::to_bits)).collect();
+    keys.sort_unstable();
+    let mut shared = 0;
+    let mut i = 0;
+    while i < keys.len() {
+        let run = keys[i..].iter().take_while(|k| **k == keys[i]).count();
+        if run > 1 {
+            shared += run;
+        }
+        i += run;
+    }
+    shared
+}
+
 /// Length of the bounding-box diagonal; `0` for no positions.
 #[must_use]
 pub fn bbox_diagonal(positions: &[[f64; 3]]) -> f64 {
@@ -276,6 +295,19 @@ mod tests {
     }
 
     const RIGHT: [[f64; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+
+    #[test]
+    fn shared_positions_count_every_vertex_of_a_repeated_position() {
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [2.0; 3],
+        ];
+        assert_eq!(shared_positions(&p), 3);
+        assert_eq!(shared_positions(&RIGHT), 0);
+    }
 
     #[test]
     fn right_triangle() {

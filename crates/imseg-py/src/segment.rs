@@ -2,6 +2,9 @@
 //! library call the command line makes.
 
 use imseg_decimate::Decimator;
+use std::ffi::CString;
+
+use imseg_halfedge::geometry::shared_positions;
 use imseg_halfedge::parts::vertex_labels;
 use imseg_halfedge::{CleanConfig, TriangleSoup, clean};
 use imseg_laplacian::MassKind;
@@ -9,8 +12,9 @@ use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::options::{SegmentOptions, check_proxy};
 use imseg_segment::pipeline::Method;
-use imseg_segment::report::{MeshCounts, SegmentReport};
+use imseg_segment::report::{MeshCounts, SegmentReport, in_pieces};
 use imseg_segment::{KChoice, SegmentConfig, input_face_labels};
+use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
@@ -120,6 +124,9 @@ struct Done {
     band: Vec<f64>,
     candidates: Vec<(usize, f64, f64)>,
     report: serde_json::Value,
+    /// Vertices of the clean mesh that share their position with another, when the mesh came
+    /// out in several pieces (else 0), and the clean vertex count.
+    unwelded: (usize, usize),
 }
 
 fn run(input: &TriangleSoup, clean_config: &CleanConfig, config: &SegmentConfig) -> Outcome<Done> {
@@ -152,6 +159,11 @@ fn run(input: &TriangleSoup, clean_config: &CleanConfig, config: &SegmentConfig)
         &input_labels,
         config.refine.tol,
     ))?;
+    let unwelded = if in_pieces(&result) {
+        (shared_positions(&soup.positions), soup.n_vertices())
+    } else {
+        (0, soup.n_vertices())
+    };
     let levels = result
         .levels
         .iter()
@@ -177,11 +189,20 @@ fn run(input: &TriangleSoup, clean_config: &CleanConfig, config: &SegmentConfig)
             .map(|c| (c.k, c.gap, c.score))
             .collect(),
         report,
+        unwelded,
     })
 }
 
 impl Done {
     fn into_python(self, py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+        if let (shared @ 1.., n) = self.unwelded {
+            // As the command line's hint: a soup never welded segments piece by piece.
+            let message = CString::new(format!(
+                "the mesh is in several pieces; {shared} of {n} vertices share their position \
+                 with another vertex, so the faces are not connected there; weld=True joins them"
+            ))?;
+            PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
+        }
         let mut levels = Vec::with_capacity(self.levels.len());
         for l in self.levels {
             levels.push(make(

@@ -106,3 +106,18 @@ def test_psb_kmeans_labels_and_report_equal_the_cli(cli, tmp_path):
     np.testing.assert_array_equal(s.face_labels, cli_labels(cli, tmp_path, mesh, "--method", "kmeans", "-k", "6"))
     report = json.loads(cli("segment", mesh, "--json", "--method", "kmeans", "-k", "6"))
     assert without_times(s.report) == without_times(report)
+
+
+def test_an_stl_file_needs_weld_as_the_cli_welds_it(cli, tmp_path, cat):
+    import warnings
+
+    V, F = cat
+    stl = tmp_path / "cat.stl"
+    imseg.write(stl, V, F)
+    V2, F2 = imseg.read(stl)  # three corners per triangle, as the file holds them
+    with pytest.warns(UserWarning, match=r"in several pieces; \d+ of \d+ vertices share their position .* weld=True joins them"):
+        imseg.segment(V2, F2, k=4, band=12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = imseg.segment(V2, F2, weld=True)
+    np.testing.assert_array_equal(s.face_labels, cli_labels(cli, tmp_path, stl))

@@ -157,6 +157,16 @@ pub fn largest_residual(r: &Segmentation) -> Option<f64> {
     refined.then(|| r.residuals.iter().copied().fold(0.0, f64::max))
 }
 
+/// Whether the mesh came out in several pieces: more than one component or zero eigenvalue,
+/// or a label split across components. With vertices that share positions, that is a soup
+/// never welded, and the front ends say how to join it.
+#[must_use]
+pub fn in_pieces(r: &Segmentation) -> bool {
+    r.levels.iter().any(|l| l.labels_split_by_component > 0)
+        || r.n_zero_eigenvalues > 1
+        || r.n_components > 1
+}
+
 impl<'a> SegmentReport<'a> {
     /// The report of `r` on the mesh `mesh`; `input_labels` are the face labels of each level
     /// in the input's numbering ([`crate::input_face_labels`]) and `tol` the refinement's

@@ -59,7 +59,7 @@ pub fn mesh_failure(e: PipelineError, loaded: &Loaded) -> Failure {
 
 /// "hint: … --weld joins them" when vertices that share a position were kept apart.
 pub fn weld_hint(loaded: &Loaded) -> Option<String> {
-    let shared = unwelded_vertices(&loaded.soup.positions);
+    let shared = imseg_halfedge::geometry::shared_positions(&loaded.soup.positions);
     (shared > 0).then(|| {
         format!(
             "hint: {shared} of {} vertices share their position with another vertex, so the \
@@ -67,22 +67,6 @@ pub fn weld_hint(loaded: &Loaded) -> Option<String> {
             loaded.soup.n_vertices()
         )
     })
-}
-
-/// Vertices whose position (bit for bit) another vertex has too.
-fn unwelded_vertices(positions: &[[f64; 3]]) -> usize {
-    let mut keys: Vec<[u64; 3]> = positions.iter().map(|p| p.map(f64::to_bits)).collect();
-    keys.sort_unstable();
-    let mut shared = 0;
-    let mut i = 0;
-    while i < keys.len() {
-        let run = keys[i..].iter().take_while(|k| **k == keys[i]).count();
-        if run > 1 {
-            shared += run;
-        }
-        i += run;
-    }
-    shared
 }
 
 /// Prints a JSON value as one line on stdout.

@@ -8,7 +8,7 @@ use imseg_halfedge::palette::label_colors;
 use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::options::SegmentOptions;
-use imseg_segment::report::{MeshCounts, SegmentReport, largest_residual};
+use imseg_segment::report::{MeshCounts, SegmentReport, in_pieces, largest_residual};
 use imseg_segment::{Level, SegmentConfig, Segmentation, input_face_labels, segment};
 
 use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
@@ -70,11 +70,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         segment(&soup.positions, &soup.triangles, &config).map_err(|e| mesh_failure(e, &loaded))?
     };
     // Several components may be a soup that was never welded: say how to join it.
-    let split = result
-        .levels
-        .iter()
-        .any(|l| l.labels_split_by_component > 0);
-    if split || result.n_zero_eigenvalues > 1 || result.n_components > 1 {
+    if in_pieces(&result) {
         if let Some(hint) = weld_hint(&loaded) {
             note(&format!(
                 "imseg: {} is in several pieces; {hint}",
