@@ -22,6 +22,7 @@
 //! 7(2), 2001), restricted to cutting.
 
 use crate::mesh::sorted_sides;
+use crate::union_find::{ParityUnionFind, UnionFind};
 use crate::{FaceId, MeshError, TriangleSoup, VertexId};
 
 const NONE: u32 = u32::MAX;
@@ -478,32 +479,19 @@ fn glued_pair(faces: &[[u32; 3]], group: &[(u32, u32, u32)]) -> (u32, u32) {
 }
 
 /// Union-find over face corners `3f + i`.
-struct Corners {
-    parent: Vec<u32>,
-}
+struct Corners(UnionFind);
 
 impl Corners {
     fn new(n: usize) -> Self {
-        Self {
-            parent: (0..n as u32).collect(),
-        }
+        Self(UnionFind::new(n))
     }
 
-    fn find(&mut self, mut x: u32) -> u32 {
-        while self.parent[x as usize] != x {
-            let p = self.parent[x as usize];
-            self.parent[x as usize] = self.parent[p as usize];
-            x = p;
-        }
-        x
+    fn find(&mut self, x: u32) -> u32 {
+        self.0.find(x)
     }
 
     fn union(&mut self, a: u32, b: u32) {
-        let (a, b) = (self.find(a), self.find(b));
-        if a != b {
-            // The lower root wins so roots are the lowest corner of their set.
-            self.parent[a.max(b) as usize] = a.min(b);
-        }
+        self.0.union(a, b);
     }
 
     /// Joins the corners of two faces glued along sides `s` and `p` (same undirected edge).
@@ -748,7 +736,7 @@ fn orient(
 
 /// The lowest face of each face's component, for faces in which every vertex is one fan.
 fn vertex_components(faces: &[[u32; 3]], n_vertices: usize) -> Vec<u32> {
-    let mut uf = Corners::new(n_vertices);
+    let mut uf = UnionFind::new(n_vertices);
     for t in faces {
         uf.union(t[0], t[1]);
         uf.union(t[0], t[2]);
@@ -776,7 +764,7 @@ fn majority_flips(
     origin: &[u32],
 ) -> Result<(Vec<u32>, Vec<bool>), MeshError> {
     let n = faces.len();
-    let mut uf = ParityForest::new(n);
+    let mut uf = ParityUnionFind::new(n);
     for g in groups {
         match g.len() {
             1 => {}
@@ -823,18 +811,14 @@ fn non_orientable(
     origin: &[u32],
     face: u32,
 ) -> MeshError {
-    let mut uf = ParityForest::new(n);
+    let mut uf = UnionFind::new(n);
     for g in groups.iter().filter(|g| g.len() == 2) {
         // Plain merging, ignoring parities: only the partition into components matters here.
-        let (f, q) = (sides[g.start].2 / 3, sides[g.start + 1].2 / 3);
-        let (rf, rq) = (uf.find(f).0, uf.find(q).0);
-        if rf != rq {
-            uf.parent[rf.max(rq) as usize] = rf.min(rq);
-        }
+        uf.union(sides[g.start].2 / 3, sides[g.start + 1].2 / 3);
     }
-    let target = uf.find(face).0;
+    let target = uf.find(face);
     let component = (0..n as u32)
-        .filter(|&f| uf.find(f).0 == f && f < target)
+        .filter(|&f| uf.find(f) == f && f < target)
         .count();
     MeshError::NonOrientable {
         component,
@@ -842,72 +826,9 @@ fn non_orientable(
     }
 }
 
-/// Union-find over faces where each face also stores its parity relative to its parent.
-struct ParityForest {
-    parent: Vec<u32>,
-    parity: Vec<u8>,
-}
-
-impl ParityForest {
-    fn new(n: usize) -> Self {
-        Self {
-            parent: (0..n as u32).collect(),
-            parity: vec![0; n],
-        }
-    }
-
-    /// The root of `x` and the parity of `x` relative to it, compressing the path.
-    fn find(&mut self, x: u32) -> (u32, u8) {
-        let mut r = x;
-        let mut p = 0;
-        while self.parent[r as usize] != r {
-            p ^= self.parity[r as usize];
-            r = self.parent[r as usize];
-        }
-        // Point every node on the path at the root with its parity to the root.
-        let (mut y, mut py) = (x, p);
-        while self.parent[y as usize] != y {
-            let next = self.parent[y as usize];
-            let p_next = py ^ self.parity[y as usize];
-            self.parent[y as usize] = r;
-            self.parity[y as usize] = py;
-            y = next;
-            py = p_next;
-        }
-        (r, p)
-    }
-
-    /// Records `parity(a) ^ parity(b) == relation`; `false` if it contradicts what is known.
-    fn union(&mut self, a: u32, b: u32, relation: u8) -> bool {
-        let (ra, pa) = self.find(a);
-        let (rb, pb) = self.find(b);
-        if ra == rb {
-            return pa ^ pb == relation;
-        }
-        // The lower root wins, so every root is the lowest face of its set.
-        let (lo, hi) = (ra.min(rb), ra.max(rb));
-        self.parent[hi as usize] = lo;
-        self.parity[hi as usize] = pa ^ pb ^ relation;
-        true
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn parity_forest_detects_odd_cycles() {
-        let mut uf = ParityForest::new(4);
-        assert!(uf.union(0, 1, 1));
-        assert!(uf.union(1, 2, 1));
-        assert_eq!(uf.find(2), (0, 0));
-        assert!(uf.union(3, 2, 0));
-        assert_eq!(uf.find(3), (0, 0));
-        // 0-1-2 with two "opposite" relations makes 0 and 2 equal; claiming otherwise fails.
-        assert!(!uf.union(0, 2, 1));
-        assert!(uf.union(0, 2, 0));
-    }
 
     #[test]
     fn weld_picks_lowest_index_and_merges_signed_zero() {

@@ -39,9 +39,11 @@ pub mod io;
 pub mod mesh;
 pub mod parts;
 mod soup;
+pub mod union_find;
 
 pub use clean::{CleanConfig, CleanReport, Cleaned, NonManifoldPolicy, clean};
 pub use error::MeshError;
 pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
 pub use mesh::{Components, HalfedgeMesh, OutgoingHalfedges};
 pub use soup::TriangleSoup;
+pub use union_find::{ParityUnionFind, UnionFind};

@@ -34,6 +34,7 @@
 //! `vertex_halfedge == None`, valence 0, and each forms its own component (χ = 1, no genus).
 //! [`crate::clean()`] removes them, so cleaned meshes have none.
 
+use crate::union_find::UnionFind;
 use crate::{EdgeId, FaceId, HalfedgeId, MeshError, VertexId};
 
 /// Internal "no element" marker; the public API uses `Option`.
@@ -497,30 +498,17 @@ impl HalfedgeMesh {
     /// Connected components (see [`Components`]).
     #[must_use]
     pub fn components(&self) -> Components {
-        let mut parent: Vec<u32> = (0..self.n_vertices as u32).collect();
-        fn find(parent: &mut [u32], mut x: u32) -> u32 {
-            while parent[x as usize] != x {
-                let p = parent[x as usize];
-                parent[x as usize] = parent[p as usize];
-                x = p;
-            }
-            x
-        }
+        let mut uf = UnionFind::new(self.n_vertices);
         for t in &self.triangles {
-            for i in 1..3 {
-                let (a, b) = (find(&mut parent, t[0]), find(&mut parent, t[i]));
-                if a != b {
-                    // Keep the lower root so labels follow vertex order.
-                    let (lo, hi) = (a.min(b), a.max(b));
-                    parent[hi as usize] = lo;
-                }
-            }
+            // The lower root wins, so labels follow vertex order.
+            uf.union(t[0], t[1]);
+            uf.union(t[0], t[2]);
         }
         let mut label = vec![NONE; self.n_vertices];
         let mut vertex_component = vec![0u32; self.n_vertices];
         let mut n = 0u32;
         for v in 0..self.n_vertices {
-            let r = find(&mut parent, v as u32) as usize;
+            let r = uf.find(v as u32) as usize;
             if label[r] == NONE {
                 label[r] = n;
                 n += 1;

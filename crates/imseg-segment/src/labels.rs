@@ -14,6 +14,7 @@ use rayon::iter::ParallelIterator;
 use rayon::slice::ParallelSliceMut;
 
 use crate::SegmentError;
+use imseg_halfedge::UnionFind;
 
 /// Checks that every vertex index of `triangles` is below `n_vertices`.
 fn check_triangles(triangles: &[[u32; 3]], n_vertices: usize) -> Result<(), SegmentError> {
@@ -116,51 +117,6 @@ pub fn face_labels(
         })
         .collect();
     Ok(out)
-}
-
-/// Union-find with path halving; unions attach the larger root index under the smaller, so
-/// roots (and everything derived from them) are deterministic.
-pub(crate) struct UnionFind {
-    parent: Vec<u32>,
-}
-
-impl UnionFind {
-    pub(crate) fn new(n: usize) -> Self {
-        Self {
-            parent: (0..n as u32).collect(),
-        }
-    }
-    pub(crate) fn find(&mut self, mut x: u32) -> u32 {
-        while self.parent[x as usize] != x {
-            let gp = self.parent[self.parent[x as usize] as usize];
-            self.parent[x as usize] = gp;
-            x = gp;
-        }
-        x
-    }
-    pub(crate) fn union(&mut self, a: u32, b: u32) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
-            self.parent[hi as usize] = lo;
-        }
-    }
-    /// Compact set ids 0..n_sets in order of the first element of each set.
-    pub(crate) fn compact(&mut self) -> (Vec<u32>, usize) {
-        let n = self.parent.len();
-        let mut id = vec![u32::MAX; n];
-        let mut out = vec![0u32; n];
-        let mut next = 0u32;
-        for x in 0..n {
-            let r = self.find(x as u32) as usize;
-            if id[r] == u32::MAX {
-                id[r] = next;
-                next += 1;
-            }
-            out[x] = id[r];
-        }
-        (out, next as usize)
-    }
 }
 
 /// Face adjacency through shared edges, in CSR form: the neighbours of face f are

@@ -30,7 +30,8 @@ use crate::SegmentError;
 use crate::dual::DualGraph;
 use crate::expansion::{ExpansionConfig, ExpansionReport, alpha_expansion};
 use crate::kmeans::{KMeansConfig, kmeans, kmeans_from, kmeans_weighted};
-use crate::labels::{UnionFind, face_labels};
+use crate::labels::face_labels;
+use imseg_halfedge::UnionFind;
 
 /// How `k` is read off the merges for `-k auto` ([`k_from_merges`]).
 #[derive(Debug, Clone, PartialEq)]
