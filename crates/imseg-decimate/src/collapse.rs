@@ -19,7 +19,7 @@
 use rayon::prelude::*;
 
 use crate::config::DecimateConfig;
-use crate::geometry::{area_normal, dot, norm2, sub, triangle_quality};
+use crate::geometry::{area_normal, cross, dot, norm2, sub, triangle_quality};
 use crate::heap::{CandidateQueue, Entry};
 use crate::quadric::{Placement, Quadric, place};
 use crate::topology::Topology;
@@ -92,7 +92,7 @@ pub(crate) fn vertex_quadrics(
         .map(|t| {
             let [a, b, c] = t.map(|v| positions[v as usize]);
             let nrm = area_normal(a, b, c);
-            let len = norm2(nrm).sqrt();
+            let len = norm2(&nrm).sqrt();
             if len > 0.0 {
                 let unit = nrm.map(|x| x / len);
                 Quadric::plane(unit, a, 0.5 * len, true)
@@ -118,12 +118,12 @@ pub(crate) fn vertex_quadrics(
             let [p0, p1, p2] = triangles[f as usize].map(|v| positions[v as usize]);
             let nf = area_normal(p0, p1, p2);
             let pa = positions[a as usize];
-            let e = sub(positions[b as usize], pa);
-            let m = crate::geometry::cross(e, nf);
-            let len = norm2(m).sqrt();
+            let e = sub(&positions[b as usize], &pa);
+            let m = cross(&e, &nf);
+            let len = norm2(&m).sqrt();
             if len > 0.0 {
                 let unit = m.map(|x| x / len);
-                let q = Quadric::plane(unit, pa, config.boundary_weight * norm2(e), false);
+                let q = Quadric::plane(unit, pa, config.boundary_weight * norm2(&e), false);
                 quadric[a as usize].add_assign(&q);
                 quadric[b as usize].add_assign(&q);
             }
@@ -438,12 +438,12 @@ impl<'c> Collapser<'c> {
                 });
                 let n0 = area_normal(old[0], old[1], old[2]);
                 let n1 = area_normal(new[0], new[1], new[2]);
-                let l0 = norm2(n0).sqrt();
-                let l1 = norm2(n1).sqrt();
+                let l0 = norm2(&n0).sqrt();
+                let l1 = norm2(&n1).sqrt();
                 if l1 == 0.0 {
                     return Err(Reject::Quality);
                 }
-                if l0 > 0.0 && dot(n0, n1) < flip * l0 * l1 {
+                if l0 > 0.0 && dot(&n0, &n1) < flip * l0 * l1 {
                     return Err(Reject::Flip);
                 }
                 if min_q > 0.0 {

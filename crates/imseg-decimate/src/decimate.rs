@@ -279,7 +279,7 @@ fn compose(mut s: Snapshot, first: Option<&FirstPhase>) -> Snapshot {
 /// Bounding-box diagonal (1 for a single point, so relative errors stay finite).
 fn diagonal(positions: &[[f64; 3]]) -> f64 {
     let d = bounding_box(positions)
-        .map(|(lo, hi)| dist2(lo, hi).sqrt())
+        .map(|(lo, hi)| dist2(&lo, &hi).sqrt())
         .unwrap_or(0.0);
     if d > 0.0 { d } else { 1.0 }
 }

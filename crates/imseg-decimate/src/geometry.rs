@@ -3,69 +3,27 @@
 //!
 //! Closest point on a triangle: C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann
 //! 2005, Sec. 5.1.5 (Voronoi-region classification, returning barycentric coordinates).
+//!
+//! The basic vector operations are the mesh crate's, re-exported for this crate.
 
-/// `a - b`.
-#[inline]
-pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-/// `a + b`.
-#[inline]
-pub(crate) fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-/// `s * a`.
-#[inline]
-pub(crate) fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-/// Dot product.
-#[inline]
-pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-/// Cross product `a × b`.
-#[inline]
-pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// Squared Euclidean norm.
-#[inline]
-pub(crate) fn norm2(a: [f64; 3]) -> f64 {
-    dot(a, a)
-}
-
-/// Squared distance between two points.
-#[inline]
-pub(crate) fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
-    norm2(sub(a, b))
-}
+pub(crate) use imseg_halfedge::geometry::{add, cross, dist2, dot, norm2, scale, sub};
 
 /// Twice-area normal `(b − a) × (c − a)` of a counter-clockwise triangle (not normalized).
 #[inline]
 pub(crate) fn area_normal(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
-    cross(sub(b, a), sub(c, a))
+    cross(&sub(&b, &a), &sub(&c, &a))
 }
 
 /// Shape quality `4√3 · area / (|ab|² + |bc|² + |ca|²)`: 1 for an equilateral triangle, 0 for a
 /// degenerate one, scale invariant.
 #[inline]
 pub(crate) fn triangle_quality(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
-    let e2 = dist2(a, b) + dist2(b, c) + dist2(c, a);
+    let e2 = dist2(&a, &b) + dist2(&b, &c) + dist2(&c, &a);
     if e2 <= 0.0 {
         return 0.0;
     }
     // 4√3 · (|n| / 2) / Σ|e|² = 2√3 · |n| / Σ|e|².
-    2.0 * 3f64.sqrt() * norm2(area_normal(a, b, c)).sqrt() / e2
+    2.0 * 3f64.sqrt() * norm2(&area_normal(a, b, c)).sqrt() / e2
 }
 
 /// Barycentric coordinates `[α, β, γ]` (non-negative, summing to 1) of the point of triangle
@@ -79,17 +37,17 @@ pub(crate) fn closest_point_barycentric(
     b: [f64; 3],
     c: [f64; 3],
 ) -> [f64; 3] {
-    let ab = sub(b, a);
-    let ac = sub(c, a);
-    let ap = sub(p, a);
-    let d1 = dot(ab, ap);
-    let d2 = dot(ac, ap);
+    let ab = sub(&b, &a);
+    let ac = sub(&c, &a);
+    let ap = sub(&p, &a);
+    let d1 = dot(&ab, &ap);
+    let d2 = dot(&ac, &ap);
     if d1 <= 0.0 && d2 <= 0.0 {
         return [1.0, 0.0, 0.0];
     }
-    let bp = sub(p, b);
-    let d3 = dot(ab, bp);
-    let d4 = dot(ac, bp);
+    let bp = sub(&p, &b);
+    let d3 = dot(&ab, &bp);
+    let d4 = dot(&ac, &bp);
     if d3 >= 0.0 && d4 <= d3 {
         return [0.0, 1.0, 0.0];
     }
@@ -98,9 +56,9 @@ pub(crate) fn closest_point_barycentric(
         let v = d1 / (d1 - d3);
         return [1.0 - v, v, 0.0];
     }
-    let cp = sub(p, c);
-    let d5 = dot(ab, cp);
-    let d6 = dot(ac, cp);
+    let cp = sub(&p, &c);
+    let d5 = dot(&ab, &cp);
+    let d6 = dot(&ac, &cp);
     if d6 >= 0.0 && d5 <= d6 {
         return [0.0, 0.0, 1.0];
     }
@@ -117,9 +75,9 @@ pub(crate) fn closest_point_barycentric(
     let denom = va + vb + vc;
     if denom <= 0.0 || !denom.is_finite() {
         // A degenerate (zero-area) triangle that no region test caught: take the nearest corner.
-        let da = dist2(p, a);
-        let db = dist2(p, b);
-        let dc = dist2(p, c);
+        let da = dist2(&p, &a);
+        let db = dist2(&p, &b);
+        let dc = dist2(&p, &c);
         return if da <= db && da <= dc {
             [1.0, 0.0, 0.0]
         } else if db <= dc {
@@ -136,7 +94,7 @@ pub(crate) fn closest_point_barycentric(
 /// The point `α a + β b + γ c`.
 #[inline]
 pub(crate) fn barycentric_point(w: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
-    add(add(scale(a, w[0]), scale(b, w[1])), scale(c, w[2]))
+    add(&add(&scale(&a, w[0]), &scale(&b, w[1])), &scale(&c, w[2]))
 }
 
 /// Axis-aligned bounding box `(min, max)` of a point set; `None` when empty.

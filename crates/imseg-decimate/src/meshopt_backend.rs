@@ -171,7 +171,7 @@ fn nearest_survivor(
         for &f in topo.vertex_faces.of(v as usize) {
             let (_, next, prev) = rotate_to(triangles[f as usize], v);
             for w in [next, prev] {
-                let nd = d + dist2(positions[v as usize], positions[w as usize]).sqrt();
+                let nd = d + dist2(&positions[v as usize], &positions[w as usize]).sqrt();
                 if nd < dist[w as usize] {
                     dist[w as usize] = nd;
                     owner[w as usize] = owner[v as usize];

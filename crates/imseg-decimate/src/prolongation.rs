@@ -193,7 +193,7 @@ fn best_of(
     for f in faces {
         let [a, b, c] = tris[f as usize].map(|v| pos[v as usize]);
         let w = closest_point_barycentric(p, a, b, c);
-        let d2 = dist2(p, barycentric_point(w, a, b, c));
+        let d2 = dist2(&p, &barycentric_point(w, a, b, c));
         if best.is_none_or(|h| d2 < h.dist2) {
             best = Some(Hit {
                 face: f,
@@ -273,7 +273,7 @@ fn local_hit(
     let mut edge_sum = 0.0;
     for &f in ring1 {
         let [a, b, c] = tris[f as usize].map(|v| pos[v as usize]);
-        edge_sum += dist2(a, b).sqrt() + dist2(b, c).sqrt() + dist2(c, a).sqrt();
+        edge_sum += dist2(&a, &b).sqrt() + dist2(&b, &c).sqrt() + dist2(&c, &a).sqrt();
     }
     let far = FAR_EDGES * edge_sum / (3.0 * ring1.len().max(1) as f64);
     let near = |h: &Hit| h.dist2 <= far * far;

@@ -5,7 +5,7 @@
 //! `w (n·x + d)²` = `xᵀ (w n nᵀ) x + 2 (w d n)·x + w d²`; a vertex quadric is the sum over the
 //! planes of its incident triangles (area weighted) and of the boundary constraint planes.
 
-use crate::geometry::{dist2, dot, scale};
+use crate::geometry::{add, dist2, dot, scale};
 
 /// A symmetric quadric `Q(x) = xᵀ A x + 2 bᵀ x + c` plus the total area weight `w` of the
 /// face planes it sums (used to turn `Q` into a squared distance, `Q / w`).
@@ -23,7 +23,7 @@ impl Quadric {
     /// The quadric of the plane through `point` with unit normal `n`, weighted `weight`.
     /// `counts_area` adds `weight` to the normalizing area `w`.
     pub(crate) fn plane(n: [f64; 3], point: [f64; 3], weight: f64, counts_area: bool) -> Self {
-        let d = -dot(n, point);
+        let d = -dot(&n, &point);
         let [x, y, z] = n;
         Self {
             a: [
@@ -34,7 +34,7 @@ impl Quadric {
                 weight * y * z,
                 weight * z * z,
             ],
-            b: scale(n, weight * d),
+            b: scale(&n, weight * d),
             c: weight * d * d,
             w: if counts_area { weight } else { 0.0 },
         }
@@ -71,7 +71,7 @@ impl Quadric {
             a01 * p + a11 * q + a12 * r,
             a02 * p + a12 * q + a22 * r,
         ];
-        (dot(x, ax) + 2.0 * dot(self.b, x) + self.c).max(0.0)
+        (dot(&x, &ax) + 2.0 * dot(&self.b, &x) + self.c).max(0.0)
     }
 
     /// The minimizer of `Q`, solving `A x = −b`, when `A` is well conditioned: `|det A|`
@@ -119,14 +119,14 @@ pub(crate) struct Placement {
 /// missed); otherwise the cheapest of `pa`, `pb`, midpoint, ties in that order. The
 /// surviving id is the endpoint whose position is kept, else the nearer endpoint, ties to `a`.
 pub(crate) fn place(q: &Quadric, pa: [f64; 3], pb: [f64; 3], optimal: bool) -> Placement {
-    let mid = scale(crate::geometry::add(pa, pb), 0.5);
+    let mid = scale(&add(&pa, &pb), 0.5);
     if optimal {
         if let Some(x) = q.minimizer() {
-            if dist2(x, mid) <= dist2(pa, pb) {
+            if dist2(&x, &mid) <= dist2(&pa, &pb) {
                 return Placement {
                     position: x,
                     cost: q.eval(x),
-                    keep_a: dist2(x, pa) <= dist2(x, pb),
+                    keep_a: dist2(&x, &pa) <= dist2(&x, &pb),
                 };
             }
         }

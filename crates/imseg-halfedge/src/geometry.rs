@@ -16,6 +16,27 @@ pub fn vector(from: &[f64; 3], to: &[f64; 3]) -> [f64; 3] {
     [to[0] - from[0], to[1] - from[1], to[2] - from[2]]
 }
 
+/// Difference `a − b`.
+#[inline]
+#[must_use]
+pub fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Sum `a + b`.
+#[inline]
+#[must_use]
+pub fn add(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// Multiple `s · a`.
+#[inline]
+#[must_use]
+pub fn scale(a: &[f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
 /// Cross product `u × v`.
 #[inline]
 #[must_use]
@@ -39,6 +60,20 @@ pub fn dot(u: &[f64; 3], v: &[f64; 3]) -> f64 {
 #[must_use]
 pub fn norm(u: &[f64; 3]) -> f64 {
     dot(u, u).sqrt()
+}
+
+/// Squared length `|u|²`.
+#[inline]
+#[must_use]
+pub fn norm2(u: &[f64; 3]) -> f64 {
+    dot(u, u)
+}
+
+/// Squared distance `|a − b|²`.
+#[inline]
+#[must_use]
+pub fn dist2(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    norm2(&sub(a, b))
 }
 
 /// Area of the triangle `(a, b, c)`: `|(b − a) × (c − a)| / 2`.

@@ -7,6 +7,7 @@
 //! Corner `k` of a triangle is opposite the side between corners `k + 1` and `k + 2` (mod 3);
 //! `sq_len[k]` is that side's squared length and `cot[k]` the cotangent of the angle at `k`.
 
+use imseg_halfedge::geometry::{cross, dot, sub};
 use imseg_halfedge::{FaceId, VertexId};
 use rayon::prelude::*;
 
@@ -69,25 +70,6 @@ pub(crate) fn validate_indices(
     Ok(())
 }
 
-#[inline]
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-#[inline]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-#[inline]
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 /// `cos/sin`-style ratio `num / twice_area`, clamped to `±bound`; `0/0` gives 0.
 /// Returns the value and whether it was clamped.
 #[inline]
@@ -110,8 +92,8 @@ fn clamped_cot(num: f64, twice_area: f64, bound: f64) -> (f64, bool) {
 fn side_sq_lengths(p: [[f64; 3]; 3]) -> [f64; 3] {
     let mut sq = [0.0; 3];
     for k in 0..3 {
-        let e = sub(p[(k + 2) % 3], p[(k + 1) % 3]);
-        sq[k] = dot(e, e);
+        let e = sub(&p[(k + 2) % 3], &p[(k + 1) % 3]);
+        sq[k] = dot(&e, &e);
     }
     sq
 }
@@ -119,15 +101,15 @@ fn side_sq_lengths(p: [[f64; 3]; 3]) -> [f64; 3] {
 /// Extrinsic evaluation: dot and cross products of the embedded side vectors, which is more
 /// accurate than going through lengths when the triangle is well shaped.
 fn extrinsic_face(p: [[f64; 3]; 3], bound: f64) -> FaceGeometry {
-    let c = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-    let twice_area = dot(c, c).sqrt();
+    let c = cross(&sub(&p[1], &p[0]), &sub(&p[2], &p[0]));
+    let twice_area = dot(&c, &c).sqrt();
     let mut g = FaceGeometry {
         sq_len: side_sq_lengths(p),
         area: 0.5 * twice_area,
         ..FaceGeometry::default()
     };
     for k in 0..3 {
-        let num = dot(sub(p[(k + 1) % 3], p[k]), sub(p[(k + 2) % 3], p[k]));
+        let num = dot(&sub(&p[(k + 1) % 3], &p[k]), &sub(&p[(k + 2) % 3], &p[k]));
         finish_corner(&mut g, k, num, twice_area, bound);
     }
     keep_degenerate_face_psd(&mut g);
