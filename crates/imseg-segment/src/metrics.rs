@@ -55,6 +55,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::SegmentError;
 use crate::labels::{for_each_edge_group, sorted_edge_faces};
+use imseg_halfedge::geometry::face_areas;
 
 /// How faces are weighted in the region-based metrics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -112,24 +113,6 @@ pub struct Metrics {
     /// Cut Discrepancy in units of avgRadius, ≥ 0; None when undefined (a segmentation without
     /// cut, or, averaged, no truth where it is defined).
     pub cut_discrepancy: Option<f64>,
-}
-
-/// Area of each face, `‖(b − a) × (c − a)‖ / 2`, in squared length units. Indices must be valid.
-fn face_areas(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<f64> {
-    triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| positions[v as usize]);
-            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-            let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-            let n = [
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ];
-            0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
-        })
-        .collect()
 }
 
 /// The benchmark's normalization length for Cut Discrepancy: the area-weighted mean distance
