@@ -229,7 +229,8 @@ pub fn clean_and_build(data: &[u8]) {
             return;
         }
     };
-    let (out, r) = (&cleaned.soup, &cleaned.report);
+    let out = &cleaned.mesh.to_soup();
+    let r = &cleaned.report;
     check_soup(out, "clean");
     let (nv, nf) = (out.positions.len(), out.triangles.len());
     assert!(nf > 0, "clean() returned no faces without MeshError::Empty");

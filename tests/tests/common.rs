@@ -22,7 +22,8 @@ pub fn read_clean(path: &std::path::Path) -> TriangleSoup {
     let soup = imseg_halfedge::io::read_path(path).expect("mesh reads");
     imseg_halfedge::clean(&soup, &imseg_halfedge::CleanConfig::default())
         .expect("mesh cleans")
-        .soup
+        .mesh
+        .into_soup()
 }
 
 /// Sines of the principal angles' upper bounds between span(a) and span(b) in the M-inner

@@ -3,6 +3,7 @@
 //! The command-line side (exit code 2, message naming the file, no output file) is in
 //! `crates/imseg/tests/hostile.rs`. Meshes are built in code or written into tempdirs.
 
+use imseg_halfedge::ManifoldMesh;
 use std::path::PathBuf;
 
 use imseg_halfedge::io::{ReadError, read_obj, read_off, read_path, read_ply, read_seg};
@@ -461,7 +462,7 @@ fn duplicate_faces() {
     soup.triangles.push([first[0], first[2], first[1]]);
     let c = clean(&soup, &CleanConfig::default()).unwrap();
     assert_eq!(c.report.duplicate_faces, 2);
-    assert_eq!(c.soup.triangles.len(), 4);
+    assert_eq!(c.mesh.triangles().len(), 4);
     assert_eq!(c.report.face_origin, vec![0, 1, 2, 3]);
     // Kept duplicates make a non-manifold edge when building directly.
     assert!(matches!(
@@ -496,8 +497,8 @@ fn three_faces_on_one_edge() {
     );
     let c = clean(&fin(), &CleanConfig::default()).unwrap();
     assert_eq!(c.report.non_manifold_edges_split, 1);
-    assert_eq!(c.soup.triangles.len(), 3);
-    let mesh = HalfedgeMesh::from_triangles(c.soup.n_vertices(), &c.soup.triangles).unwrap();
+    assert_eq!(c.mesh.triangles().len(), 3);
+    let mesh = HalfedgeMesh::from_triangles(c.mesh.n_vertices(), c.mesh.triangles()).unwrap();
     mesh.validate().unwrap();
     assert_eq!(mesh.components().n, 2, "the fin is cut off");
 }
@@ -533,7 +534,7 @@ fn bow_tie_vertex() {
         c.report.vertex_origin.iter().filter(|&&o| o == 0).count(),
         2
     );
-    let mesh = HalfedgeMesh::from_triangles(c.soup.n_vertices(), &c.soup.triangles).unwrap();
+    let mesh = HalfedgeMesh::from_triangles(c.mesh.n_vertices(), c.mesh.triangles()).unwrap();
     mesh.validate().unwrap();
 }
 
@@ -547,12 +548,12 @@ fn inconsistent_orientation() {
     ));
     let c = clean(&soup, &CleanConfig::default()).unwrap();
     assert_eq!(c.report.faces_flipped, 1);
-    assert_eq!(c.soup.triangles, generators::icosphere(1).triangles);
+    assert_eq!(c.mesh.triangles(), generators::icosphere(1).triangles);
     // Without orienting, the build names the two faces.
     let mut no_orient = CleanConfig::default();
     no_orient.orient = false;
     let c = clean(&soup, &no_orient).unwrap();
-    match HalfedgeMesh::from_triangles(c.soup.n_vertices(), &c.soup.triangles) {
+    match HalfedgeMesh::from_triangles(c.mesh.n_vertices(), c.mesh.triangles()) {
         Err(MeshError::InconsistentOrientation { f0, f1 }) => {
             assert!(f0 == FaceId(7) || f1 == FaceId(7), "{f0} {f1}");
         }
@@ -612,16 +613,16 @@ fn small_config(k: KChoice) -> SegmentConfig {
 fn three_disconnected_components() {
     let soup = three_spheres();
     let c = clean(&soup, &CleanConfig::default()).unwrap();
-    let mesh = HalfedgeMesh::from_triangles(c.soup.n_vertices(), &c.soup.triangles).unwrap();
+    let mesh = HalfedgeMesh::from_triangles(c.mesh.n_vertices(), c.mesh.triangles()).unwrap();
     let comps = mesh.components();
     assert_eq!(comps.n, 3);
     let per_sphere = generators::icosphere(2).triangles.len();
     for k in [KChoice::Fixed(3), KChoice::Fixed(5), KChoice::Auto] {
-        let s = segment(&c.soup.positions, &c.soup.triangles, &small_config(k)).unwrap();
+        let s = segment(&c.mesh, &small_config(k)).unwrap();
         // Three components: three zero eigenvalues.
         assert_eq!(s.n_zero_eigenvalues, 3, "{k:?}");
         let labels = &s.levels[0].face_labels;
-        assert_eq!(labels.len(), c.soup.triangles.len());
+        assert_eq!(labels.len(), c.mesh.triangles().len());
         let mut owner: Vec<Option<usize>> = vec![None; s.levels[0].n_segments];
         for (f, &l) in labels.iter().enumerate() {
             let component = f / per_sphere;
@@ -641,8 +642,7 @@ fn three_disconnected_components() {
 fn fewer_vertices_than_k() {
     let soup = generators::tetrahedron();
     match segment(
-        &soup.positions,
-        &soup.triangles,
+        &ManifoldMesh::try_from(&soup).expect("a valid mesh"),
         &small_config(KChoice::Fixed(5)),
     ) {
         Err(PipelineError::InvalidOption(m)) => {
@@ -656,8 +656,7 @@ fn fewer_vertices_than_k() {
 fn k_larger_than_the_band() {
     let soup = generators::icosphere(2);
     let e = segment(
-        &soup.positions,
-        &soup.triangles,
+        &ManifoldMesh::try_from(&soup).expect("a valid mesh"),
         &small_config(KChoice::Fixed(12)),
     )
     .expect_err("k = 12 > band 10 fails");
@@ -701,7 +700,7 @@ pub fn fan(n: usize) -> TriangleSoup {
 
 fn assert_band_finite_or_named(soup: &TriangleSoup, config: &BandConfig, what: &str) {
     let c = clean(soup, &CleanConfig::default()).unwrap();
-    match compute_band(&c.soup.positions, &c.soup.triangles, config) {
+    match compute_band(c.mesh.positions(), c.mesh.triangles(), config) {
         Ok(band) => {
             let values = band.eigenvalues();
             assert_eq!(values.len(), config.n_eigen, "{what}");

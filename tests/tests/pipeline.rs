@@ -4,6 +4,7 @@
 mod common;
 
 use imseg_halfedge::HalfedgeMesh;
+use imseg_halfedge::ManifoldMesh;
 use imseg_lanczos::{LanczosConfig, Mass, lanczos};
 use imseg_laplacian::{MassKind, cotan_laplacian, mass_matrix};
 use imseg_segment::matching::best_matching_agreement;
@@ -18,7 +19,11 @@ fn dumbbell_is_split_at_its_neck() {
     assert_eq!(mesh.genus(), vec![Some(0)]);
     let mut config = SegmentConfig::default();
     config.k = KChoice::Fixed(2);
-    let result = segment(&soup.positions, &soup.triangles, &config).expect("segments");
+    let result = segment(
+        &ManifoldMesh::try_from(&soup).expect("a valid mesh"),
+        &config,
+    )
+    .expect("segments");
     let level = &result.levels[0];
     assert_eq!(level.n_segments, 2);
     // Truth by construction: the side of the neck. Faces of the neck itself (|x| < 1.2) may go
@@ -35,7 +40,7 @@ fn dumbbell_is_split_at_its_neck() {
             )
         })
         .collect();
-    let bulbs: Vec<usize> = (0..soup.triangles.len())
+    let bulbs: Vec<usize> = (0..mesh.triangles().len())
         .filter(|&f| {
             soup.triangles[f]
                 .iter()
@@ -70,7 +75,11 @@ fn multiresolution_eigenvectors_match_a_direct_solve() {
         config.k = KChoice::Fixed(k);
         config.refine.tol = 1e-7;
         config.reorder = false; // compare vertex by vertex with the direct solve
-        let result = segment(&soup.positions, &soup.triangles, &config).expect("segments");
+        let result = segment(
+            &ManifoldMesh::try_from(&soup).expect("a valid mesh"),
+            &config,
+        )
+        .expect("segments");
         let refinement = result
             .refinement
             .as_ref()
@@ -111,7 +120,11 @@ fn multiresolution_eigenvectors_match_a_direct_solve_through_the_partitioned_dec
     config.k = KChoice::Fixed(k);
     config.refine.tol = 1e-7;
     config.reorder = false;
-    let result = segment(&soup.positions, &soup.triangles, &config).expect("segments");
+    let result = segment(
+        &ManifoldMesh::try_from(&soup).expect("a valid mesh"),
+        &config,
+    )
+    .expect("segments");
     let refinement = result.refinement.as_ref().expect("proxy path");
     assert!(!refinement.fell_back_to_lanczos);
     // A proxy whose low band is off (bad quadrics, a broken representative map) still converges
@@ -190,9 +203,12 @@ fn labels_do_not_depend_on_the_thread_count() {
                 .build()
                 .unwrap();
             pool.install(|| {
-                segment(&soup.positions, &soup.triangles, &config)
-                    .unwrap()
-                    .levels[0]
+                segment(
+                    &ManifoldMesh::try_from(&soup).expect("a valid mesh"),
+                    &config,
+                )
+                .unwrap()
+                .levels[0]
                     .face_labels
                     .clone()
             })
@@ -207,9 +223,12 @@ fn worst_pose_agreement(data: &std::path::Path, animal: &str, config: &SegmentCo
     let dir = data.join(format!("sumner_deformation_transfer/{animal}-poses"));
     let labels_of = |f: &str| {
         let soup = common::read_clean(&dir.join(f));
-        segment(&soup.positions, &soup.triangles, config)
-            .unwrap()
-            .levels[0]
+        segment(
+            &ManifoldMesh::try_from(&soup).expect("a valid mesh"),
+            config,
+        )
+        .unwrap()
+        .levels[0]
             .face_labels
             .clone()
     };
@@ -279,7 +298,11 @@ fn two_parts_of(
             u32::from(part(c))
         })
         .collect();
-    let result = segment(&smooth.positions, &smooth.triangles, config).expect("segments");
+    let result = segment(
+        &ManifoldMesh::try_from(&smooth).expect("a valid mesh"),
+        config,
+    )
+    .expect("segments");
     let level = &result.levels[0];
     assert_eq!(level.n_segments, 2, "{:?}", level.segment_sizes);
     agreement_with(&level.face_labels, &truth)

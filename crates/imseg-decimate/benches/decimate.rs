@@ -165,7 +165,8 @@ fn main() {
         Ok(soup) => {
             let mut s = clean(&soup, &CleanConfig::default())
                 .expect("PSB 281 cleans")
-                .soup;
+                .mesh
+                .into_soup();
             cases.push(("PSB 281 armadillo".into(), s.clone()));
             for k in 1..=3 {
                 s = generators::subdivide(&s, Subdivision::Loop);

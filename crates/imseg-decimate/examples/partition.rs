@@ -16,7 +16,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let target: usize = args.next().map_or(Ok(2000), |s| s.parse())?;
     let reps: usize = args.next().map_or(Ok(3), |s| s.parse())?;
-    let soup = clean(&io::read_path(path.as_ref())?, &CleanConfig::default())?.soup;
+    let soup = clean(&io::read_path(path.as_ref())?, &CleanConfig::default())?
+        .mesh
+        .into_soup();
     println!(
         "{} vertices, {} faces, {} rayon threads",
         soup.positions.len(),

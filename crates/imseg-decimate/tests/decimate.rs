@@ -442,7 +442,8 @@ fn psb_dev_meshes_decimate_to_2000_with_their_topology() {
         let soup = imseg_halfedge::io::read_path(path).expect("PSB OFF reads");
         let fine = clean(&soup, &CleanConfig::default())
             .expect("PSB mesh cleans")
-            .soup;
+            .mesh
+            .into_soup();
         let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(2000)).unwrap();
         if fine.positions.len() > 2000 {
             assert!(

@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t_clean = t.elapsed();
         let t = Instant::now();
         let mesh =
-            HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles)?;
+            HalfedgeMesh::from_triangles(cleaned.mesh.n_vertices(), cleaned.mesh.triangles())?;
         let t_build = t.elapsed();
         #[allow(clippy::print_stdout)]
         {

@@ -18,12 +18,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cleaned = clean(&soup, &CleanConfig::default())?;
     let t_clean = t.elapsed();
     let t = Instant::now();
-    let mesh = HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles)?;
+    let mesh = HalfedgeMesh::from_triangles(cleaned.mesh.n_vertices(), cleaned.mesh.triangles())?;
     let t_build = t.elapsed();
     let t = Instant::now();
     mesh.validate()?;
     let t_validate = t.elapsed();
-    let area = surface_area(&cleaned.soup.positions, mesh.triangles());
+    let area = surface_area(cleaned.mesh.positions(), mesh.triangles());
     #[allow(clippy::print_stdout)]
     {
         println!("icosphere level {level}");

@@ -21,6 +21,7 @@
 //! Horn, "Cutting and stitching: converting sets of polygons to manifold surfaces", IEEE TVCG
 //! 7(2), 2001), restricted to cutting.
 
+use crate::manifold::ManifoldMesh;
 use crate::mesh::sorted_sides;
 use crate::union_find::{ParityUnionFind, UnionFind};
 use crate::{FaceId, MeshError, TriangleSoup, VertexId};
@@ -158,13 +159,13 @@ impl CleanReport {
     }
 }
 
-/// The result of [`clean()`]: a soup that [`crate::HalfedgeMesh::from_triangles`] accepts, and
-/// what was done to get it.
+/// The result of [`clean()`]: the validated mesh, and what was done to get it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cleaned {
-    /// The clean soup: manifold, without degenerate, duplicate or unreferenced elements, and
-    /// consistently oriented when `orient` was set.
-    pub soup: TriangleSoup,
+    /// The clean mesh: manifold, without degenerate, duplicate or unreferenced elements, and
+    /// consistently oriented when `orient` was set (which
+    /// [`crate::HalfedgeMesh::from_triangles`] then accepts).
+    pub mesh: ManifoldMesh,
     /// Counts of every repair and the index maps.
     pub report: CleanReport,
 }
@@ -277,7 +278,7 @@ fn clean_with(
     report.input_vertex = input_vertex;
     report.face_origin = origin;
     Ok(Cleaned {
-        soup: TriangleSoup::new(positions, faces),
+        mesh: ManifoldMesh::trusted(positions, faces),
         report,
     })
 }

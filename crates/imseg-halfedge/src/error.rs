@@ -91,6 +91,16 @@ pub enum MeshError {
     /// elements involved.
     #[error("invalid halfedge connectivity: {0}")]
     InvalidConnectivity(String),
+
+    /// [`crate::ManifoldMesh::new`] was given triangles that need cleaning first; `what` names
+    /// the first kind of repair [`crate::clean()`] would make and `count` how many.
+    #[error("the mesh needs cleaning: {count} {what} (run clean() first)")]
+    NeedsCleaning {
+        /// The kind of repair, e.g. "duplicate faces".
+        what: &'static str,
+        /// How many.
+        count: usize,
+    },
 }
 
 /// Displays faces as `f3, f9, f17`.

@@ -16,10 +16,10 @@ use std::f64::consts::PI;
 /// Cleans with defaults, builds and validates; panics with the error otherwise.
 fn build(soup: &TriangleSoup) -> (TriangleSoup, HalfedgeMesh) {
     let cleaned = clean(soup, &CleanConfig::default()).expect("clean");
-    let mesh = HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles)
+    let mesh = HalfedgeMesh::from_triangles(cleaned.mesh.n_vertices(), cleaned.mesh.triangles())
         .expect("build");
     mesh.validate().expect("validate");
-    (cleaned.soup, mesh)
+    (cleaned.mesh.into_soup(), mesh)
 }
 
 fn counts(m: &HalfedgeMesh) -> (usize, usize, usize) {
@@ -47,7 +47,7 @@ fn tetrahedron_is_a_clean_sphere() {
     let soup = tetrahedron();
     let cleaned = clean(&soup, &CleanConfig::default()).unwrap();
     assert!(cleaned.report.is_clean(), "{:?}", cleaned.report);
-    assert_eq!(cleaned.soup, soup);
+    assert_eq!(cleaned.mesh.to_soup(), soup);
     let (_, m) = build(&soup);
     assert_eq!(counts(&m), (4, 6, 4));
     assert!(m.is_closed());
@@ -192,7 +192,7 @@ fn mobius_strip_is_non_orientable() {
     config.orient = false;
     let cleaned = clean(&soup, &config).unwrap();
     assert!(cleaned.report.is_clean());
-    let err = HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles)
+    let err = HalfedgeMesh::from_triangles(cleaned.mesh.n_vertices(), cleaned.mesh.triangles())
         .unwrap_err();
     assert!(
         matches!(err, MeshError::InconsistentOrientation { .. }),
@@ -239,9 +239,9 @@ fn bow_tie_vertex_splits_or_is_rejected() {
     assert_eq!(r.vertices_added, 1);
     assert_eq!(r.vertex_origin, vec![0, 1, 2, 3, 4, 0]);
     assert_eq!(r.input_vertex[0], Some(0));
-    assert_eq!(cleaned.soup.triangles, vec![[0, 1, 2], [5, 3, 4]]);
-    assert_eq!(cleaned.soup.positions[5], soup.positions[0]);
-    let m = HalfedgeMesh::from_triangles(6, &cleaned.soup.triangles).unwrap();
+    assert_eq!(cleaned.mesh.triangles(), vec![[0, 1, 2], [5, 3, 4]]);
+    assert_eq!(cleaned.mesh.positions()[5], soup.positions[0]);
+    let m = HalfedgeMesh::from_triangles(6, cleaned.mesh.triangles()).unwrap();
     m.validate().unwrap();
     assert_eq!(m.components().n, 2);
 }
@@ -300,13 +300,13 @@ fn three_faces_on_one_edge() {
     assert_eq!(r.face_origin, vec![1, 2, 3]);
     // Input f1 (0→1) stays glued to f3 (1→0), the first face running the other way; f2 gets
     // its own copies of v0 and v1.
-    let t = &cleaned.soup.triangles;
+    let t = &cleaned.mesh.triangles();
     assert_eq!(t[0], [0, 1, 2]);
     assert_eq!(t[2], [1, 0, 3]);
     assert_eq!(r.vertices_added, 2);
     assert_eq!(r.vertex_origin[5..], [0, 1]);
     assert_eq!(t[1], [5, 6, 4]);
-    let m = HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), t).unwrap();
+    let m = HalfedgeMesh::from_triangles(cleaned.mesh.n_vertices(), t).unwrap();
     m.validate().unwrap();
     assert_eq!(m.components().n, 2);
     assert_eq!(r.faces_flipped, 0);
@@ -343,7 +343,7 @@ fn book_with_three_closed_pages() {
     let cleaned = clean(&soup, &CleanConfig::default()).unwrap();
     assert_eq!(cleaned.report.non_manifold_edges_split, 1);
     let m =
-        HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles).unwrap();
+        HalfedgeMesh::from_triangles(cleaned.mesh.n_vertices(), cleaned.mesh.triangles()).unwrap();
     m.validate().unwrap();
     let c = m.components();
     assert!(c.n >= 2, "pages must come apart");
@@ -378,7 +378,7 @@ fn repairs_are_counted_and_maps_are_right() {
     assert_eq!(r.input_vertex[7], Some(6));
     assert_eq!(r.vertex_origin, vec![0, 1, 2, 3, 4, 5, 7]);
     for (k, &o) in r.vertex_origin.iter().enumerate() {
-        assert_eq!(cleaned.soup.positions[k], soup.positions[o as usize]);
+        assert_eq!(cleaned.mesh.positions()[k], soup.positions[o as usize]);
     }
     assert_eq!(r.n_repairs(), 4);
     assert!(!r.is_clean());
@@ -391,11 +391,12 @@ fn repairs_are_counted_and_maps_are_right() {
     assert_eq!(r.input_vertex[7], r.input_vertex[4]);
     assert_eq!(r.unreferenced_vertices, 1);
     let kept = r.n_input_vertices - r.welded_vertices - r.unreferenced_vertices;
-    assert_eq!(welded.soup.n_vertices(), kept + r.vertices_added);
+    assert_eq!(welded.mesh.n_vertices(), kept + r.vertices_added);
     assert_eq!(r.vertex_origin, vec![0, 1, 2, 3, 4, 5]);
-    assert_eq!(welded.soup.triangles[4], [2, 4, 5]);
+    assert_eq!(welded.mesh.triangles()[4], [2, 4, 5]);
     // Welding closes the fan around v5 (f2, f7, f3), which stays manifold.
-    let m = HalfedgeMesh::from_triangles(welded.soup.n_vertices(), &welded.soup.triangles).unwrap();
+    let m =
+        HalfedgeMesh::from_triangles(welded.mesh.n_vertices(), welded.mesh.triangles()).unwrap();
     m.validate().unwrap();
 }
 
@@ -407,7 +408,7 @@ fn flipped_faces_are_repaired_by_majority() {
     }
     let cleaned = clean(&soup, &CleanConfig::default()).unwrap();
     assert_eq!(cleaned.report.faces_flipped, 5);
-    assert_outward(&cleaned.soup, |_| [0.5; 3]);
+    assert_outward(&cleaned.mesh.to_soup(), |_| [0.5; 3]);
     let (_, m) = build(&soup);
     assert_eq!(m.genus(), vec![Some(0)]);
     assert_eq!(
@@ -445,7 +446,7 @@ fn bad_input_gives_named_errors() {
     soup.positions.push([f64::INFINITY, 0.0, 0.0]);
     let cleaned = clean(&soup, &CleanConfig::default()).unwrap();
     assert_eq!(cleaned.report.unreferenced_vertices, 1);
-    assert_eq!(cleaned.soup.n_vertices(), 4);
+    assert_eq!(cleaned.mesh.n_vertices(), 4);
 
     let empty = TriangleSoup::new(vec![[0.0; 3]; 3], vec![[0, 1, 2]]);
     assert_eq!(
@@ -460,7 +461,7 @@ fn bad_input_gives_named_errors() {
     let mut keep = CleanConfig::default();
     keep.drop_degenerate = false;
     let kept = clean(&empty, &keep).unwrap();
-    assert_eq!(kept.soup.n_faces(), 1);
+    assert_eq!(kept.mesh.n_faces(), 1);
 }
 
 #[test]
@@ -589,7 +590,7 @@ fn areas_and_cotangents_agree() {
 /// Checks everything a successful `clean` promises, then that the result builds and validates.
 fn check_cleaned(soup: &TriangleSoup, config: &CleanConfig) -> Result<(), MeshError> {
     let cleaned = clean(soup, config)?;
-    let (out, r) = (&cleaned.soup, &cleaned.report);
+    let (out, r) = (&cleaned.mesh.to_soup(), &cleaned.report);
     assert_eq!(r.vertex_origin.len(), out.n_vertices());
     assert_eq!(r.face_origin.len(), out.n_faces());
     assert_eq!(r.input_vertex.len(), soup.n_vertices());
@@ -731,7 +732,7 @@ fn inside_out_closed_components_are_reversed() {
     let cleaned = clean(&soup, &CleanConfig::default()).unwrap();
     assert_eq!(cleaned.report.components_reversed, 1);
     assert_eq!(cleaned.report.faces_flipped, soup.n_faces());
-    assert_outward(&cleaned.soup, |c| {
+    assert_outward(&cleaned.mesh.to_soup(), |c| {
         let (x, y) = (c[0] - 1e4, c[1]);
         let rho = (x * x + y * y).sqrt();
         [1e4 + 2.0 * x / rho, 2.0 * y / rho, 0.0]

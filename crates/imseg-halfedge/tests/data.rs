@@ -78,8 +78,9 @@ fn shared_meshes_match_their_statistics() {
         let cleaned =
             clean(&soup, &CleanConfig::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let r = &cleaned.report;
-        let mesh = HalfedgeMesh::from_triangles(cleaned.soup.n_vertices(), &cleaned.soup.triangles)
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mesh =
+            HalfedgeMesh::from_triangles(cleaned.mesh.n_vertices(), cleaned.mesh.triangles())
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
         mesh.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(mesh.genus().iter().all(Option::is_some), "{name}");
 

@@ -633,7 +633,10 @@ fn shifted_stiffness_changes_only_the_diagonal() {
 fn check_real_mesh(name: &str, soup: &imseg_halfedge::TriangleSoup) {
     let cleaned = imseg_halfedge::clean(soup, &imseg_halfedge::CleanConfig::default())
         .unwrap_or_else(|e| panic!("{name}: clean failed: {e}"));
-    let mesh = (cleaned.soup.positions, cleaned.soup.triangles);
+    let mesh = (
+        cleaned.mesh.positions().to_vec(),
+        cleaned.mesh.triangles().to_vec(),
+    );
     let ops = operators(
         &mesh.0,
         &mesh.1,

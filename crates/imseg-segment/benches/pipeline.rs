@@ -19,6 +19,7 @@
 //! any direct solve, so it is the multiresolution path's peak (loading included).
 #![allow(clippy::print_stdout, clippy::print_stderr)] // A benchmark's job is to print its table.
 
+use imseg_halfedge::ManifoldMesh;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -145,7 +146,7 @@ fn load(case: &Case) -> Option<TriangleSoup> {
         }
     };
     let mut soup = match clean(&soup, &CleanConfig::default()) {
-        Ok(c) => c.soup,
+        Ok(c) => c.mesh.into_soup(),
         Err(e) => {
             eprintln!("skipping {}: clean failed: {e}", case.name);
             return None;
@@ -182,7 +183,8 @@ fn run(soup: &TriangleSoup, config: &SegmentConfig) -> Result<Timed, String> {
     loop {
         let t = Instant::now();
         let c = cpu_secs();
-        let s = segment(&soup.positions, &soup.triangles, config).map_err(|e| e.to_string())?;
+        let s = segment(&ManifoldMesh::try_from(soup).expect("a valid mesh"), config)
+            .map_err(|e| e.to_string())?;
         let wall = t.elapsed().as_secs_f64();
         let cpu = cpu_secs() - c;
         for (i, stage) in STAGES.iter().enumerate() {

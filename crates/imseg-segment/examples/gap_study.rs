@@ -55,8 +55,8 @@ fn main() {
         let soup = io::read_path(&dir.join(format!("off/{id}.off"))).expect("PSB mesh reads");
         let cleaned = clean(&soup, &CleanConfig::default()).expect("PSB mesh is clean");
         let band = compute_band(
-            &cleaned.soup.positions,
-            &cleaned.soup.triangles,
+            cleaned.mesh.positions(),
+            cleaned.mesh.triangles(),
             &band_config,
         )
         .expect("band converges");

@@ -23,10 +23,10 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(7);
     let soup = io::read_path(path.as_ref()).expect("mesh reads");
-    let mesh = clean(&soup, &CleanConfig::default()).expect("clean").soup;
+    let mesh = clean(&soup, &CleanConfig::default()).expect("clean").mesh;
     let mut config = SegmentConfig::default();
     config.k = KChoice::Fixed(k);
-    let r = segment(&mesh.positions, &mesh.triangles, &config).expect("segments");
+    let r = segment(&mesh, &config).expect("segments");
     let n = r.eigenvectors.n_rows();
     let (points, d) = embed(
         r.eigenvectors.as_slice(),

@@ -29,11 +29,11 @@ fn main() {
     for _ in 0..levels {
         soup = subdivide(&soup, Subdivision::Loop);
     }
-    let mesh = clean(&soup, &CleanConfig::default()).expect("clean").soup;
+    let mesh = clean(&soup, &CleanConfig::default()).expect("clean").mesh;
     // The pipeline's vertex order and pencil.
-    let order = morton_order(&mesh.positions);
-    let positions = order.apply_positions(&mesh.positions);
-    let triangles = order.apply_triangles(&mesh.triangles);
+    let order = morton_order(mesh.positions());
+    let positions = order.apply_positions(mesh.positions());
+    let triangles = order.apply_triangles(mesh.triangles());
     let ops = operators(
         &positions,
         &triangles,

@@ -22,8 +22,8 @@ fn main() {
     for _ in 0..levels {
         soup = subdivide(&soup, Subdivision::Loop);
     }
-    let mesh = clean(&soup, &CleanConfig::default()).expect("clean").soup;
-    println!("{} vertices", mesh.positions.len());
+    let mesh = clean(&soup, &CleanConfig::default()).expect("clean").mesh;
+    println!("{} vertices", mesh.positions().len());
     for (guard, accelerate) in [
         (None, true),
         (None, false),
@@ -44,7 +44,7 @@ fn main() {
         config.refine.guard = guard;
         config.refine.accelerate = accelerate;
         let t = std::time::Instant::now();
-        let r = segment(&mesh.positions, &mesh.triangles, &config).expect("segments");
+        let r = segment(&mesh, &config).expect("segments");
         let f = r.refinement.as_ref().expect("proxy path");
         println!(
             "k {k} guard {guard:?} accelerate {accelerate}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, fell back {}, residuals {}",

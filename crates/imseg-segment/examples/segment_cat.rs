@@ -12,16 +12,16 @@ fn main() {
     let soup = io::read_path(path.as_ref()).expect("the bundled cat reads");
     let mesh = clean(&soup, &CleanConfig::default())
         .expect("the cat is a clean mesh")
-        .soup;
+        .mesh;
 
     let mut config = SegmentConfig::default();
     config.k = KChoice::Fixed(6);
-    let result = segment(&mesh.positions, &mesh.triangles, &config).expect("segmentation runs");
+    let result = segment(&mesh, &config).expect("segmentation runs");
 
     let proxy = result.band.proxy.as_ref().map_or(0, |d| d.positions.len());
     println!(
         "{} vertices, band of {} on a {proxy}-vertex proxy",
-        mesh.positions.len(),
+        mesh.positions().len(),
         result.band.eigenvalues().len()
     );
     let best: Vec<usize> = result.candidates.iter().take(5).map(|c| c.k).collect();

@@ -17,10 +17,10 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(14);
     let soup = io::read_path(path.as_ref()).unwrap();
-    let mesh = clean(&soup, &CleanConfig::default()).unwrap().soup;
+    let mesh = clean(&soup, &CleanConfig::default()).unwrap().mesh;
     let ops = operators(
-        &mesh.positions,
-        &mesh.triangles,
+        mesh.positions(),
+        mesh.triangles(),
         MassKind::Voronoi,
         &LaplacianConfig::default(),
     )
@@ -31,11 +31,11 @@ fn main() {
         Factorization::of_shifted(ops.stiffness.view(), &Mass::Diagonal(&ops.mass), sigma).unwrap();
     println!(
         "n {} factor {} values, {:.3} s",
-        mesh.positions.len(),
+        mesh.positions().len(),
         f.symbolic().factor_len(),
         t.elapsed().as_secs_f64()
     );
-    let n = mesh.positions.len();
+    let n = mesh.positions().len();
     let mut b = Block::zeros(n, cols);
     for j in 0..cols {
         for (i, v) in b.col_mut(j).iter_mut().enumerate() {

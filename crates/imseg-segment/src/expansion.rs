@@ -16,8 +16,8 @@
 
 use serde::Serialize;
 
-use crate::dual::DualGraph;
 use crate::maxflow::Graph;
+use imseg_halfedge::DualGraph;
 
 /// Options of [`alpha_expansion`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -308,7 +308,7 @@ fn move_delta(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dual::dual_graph;
+    use imseg_halfedge::dual_graph;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -24,7 +24,6 @@ pub mod matching;
 pub mod metrics;
 
 pub mod band;
-pub mod dual;
 pub mod embedding;
 pub mod expansion;
 pub mod maxflow;

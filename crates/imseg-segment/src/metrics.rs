@@ -54,8 +54,8 @@ use std::collections::BinaryHeap;
 use serde::{Deserialize, Serialize};
 
 use crate::SegmentError;
-use crate::labels::{for_each_edge_group, sorted_edge_faces};
 use imseg_halfedge::geometry::face_areas;
+use imseg_halfedge::topology::{for_each_edge_group, sorted_edge_faces};
 
 /// How faces are weighted in the region-based metrics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

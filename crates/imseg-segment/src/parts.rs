@@ -27,10 +27,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::SegmentError;
-use crate::dual::DualGraph;
 use crate::expansion::{ExpansionConfig, ExpansionReport, alpha_expansion};
 use crate::kmeans::{KMeansConfig, kmeans, kmeans_from, kmeans_weighted};
 use crate::labels::face_labels;
+use imseg_halfedge::DualGraph;
 use imseg_halfedge::UnionFind;
 
 /// How `k` is read off the merges for `-k auto` ([`k_from_merges`]).
@@ -776,7 +776,7 @@ pub fn parts(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dual::{DualEdge, dual_graph};
+    use imseg_halfedge::{DualEdge, dual_graph};
 
     /// A 2 × n strip of unit squares in the plane, folded upwards (a valley) at column `fold`.
     fn valley(n: usize, fold: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {

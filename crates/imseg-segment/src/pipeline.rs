@@ -4,19 +4,18 @@
 
 use std::time::Instant;
 
+use imseg_halfedge::ManifoldMesh;
 use imseg_lanczos::{Block, Eigenpairs};
 use imseg_laplacian::{MassKind, mass_matrix};
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::band::{Band, BandConfig, Operator, compute_band};
-use crate::dual::dual_graph;
 use crate::embedding::{EmbeddingKind, embed};
 use crate::gaps::{Candidate, GapRule, count_zero_eigenvalues, rank_gaps};
 use crate::kmeans::{KMeansConfig, kmeans};
 use crate::labels::{
-    FaceTopology, IslandConfig, IslandReport, face_labels, merge_islands_on, relabel_compact,
-    split_by_components,
+    IslandConfig, IslandReport, face_labels, merge_islands_on, relabel_compact, split_by_components,
 };
 use crate::parts::{ClusterSource, Parts, PartsConfig, PartsReport, parts};
 use crate::pipeline_error::PipelineError;
@@ -177,20 +176,16 @@ pub struct Segmentation {
     pub wall_seconds: f64,
 }
 
-/// Segments the clean mesh `triangles` over `positions`.
+/// Segments `mesh`.
 ///
 /// # Errors
 /// [`PipelineError`] naming the stage that failed; options that cannot hold for this mesh
 /// (k larger than the band or the vertex count) are [`PipelineError::InvalidOption`].
-pub fn segment(
-    positions: &[[f64; 3]],
-    triangles: &[[u32; 3]],
-    config: &SegmentConfig,
-) -> Result<Segmentation, PipelineError> {
+pub fn segment(mesh: &ManifoldMesh, config: &SegmentConfig) -> Result<Segmentation, PipelineError> {
     // Far from unit size, solve at unit size and scale back (see `scale`).
-    let s = crate::scale::solve_scale(positions);
+    let s = crate::scale::solve_scale(mesh.positions());
     if s != 1.0 {
-        let mut r = segment(&crate::scale::scaled(positions, s), triangles, config)?;
+        let mut r = segment(&mesh.scaled(s), config)?;
         crate::scale::unscale_segmentation(&mut r, s, config.gap_rule);
         return Ok(r);
     }
@@ -198,12 +193,18 @@ pub fn segment(
     let start = Instant::now();
     let t = Instant::now();
     let order = if config.reorder {
-        morton_order(positions)
+        morton_order(mesh.positions())
     } else {
-        Reordering::identity(positions.len())
+        Reordering::identity(mesh.n_vertices())
     };
-    let work_positions = order.apply_positions(positions);
-    let work_triangles = order.apply_triangles(triangles);
+    let permuted;
+    let work = if order.is_identity() {
+        mesh
+    } else {
+        permuted = mesh.permuted(&order.rank)?;
+        &permuted
+    };
+    let (work_positions, work_triangles) = (work.positions(), work.triangles());
     timings.push("reorder", t);
 
     let mut band_config = config.band.clone();
@@ -211,35 +212,29 @@ pub fn segment(
     // With a proxy, the full-resolution pencil (assembly, symbolic analysis, Cholesky) does not
     // depend on the band: it is built on a second core while the first decimates and solves the
     // proxy. Both branches are deterministic, so the result does not depend on the thread count.
-    // The face topology of the labelling stages depends on the triangles alone: whichever
-    // branch finishes first builds it (the other waits for it, as it would for the join).
-    // Which one that is depends on the mesh and the machine, but the result does not.
+    // The face topology of the labelling stages (the mesh's lazily built adjacency, components
+    // and, for the parts, dual graph) depends on the mesh alone: whichever branch finishes
+    // first builds it (the other waits for it, as it would for the join). Which one that is
+    // depends on the mesh and the machine, but the result does not.
     let uses_parts = config.method == Method::Parts;
     // The prolongated band alone needs no fine pencil.
     let needs_fine = !(uses_parts && config.prolongated_band);
-    let topology_cell = std::sync::OnceLock::new();
     let topology_time = std::sync::OnceLock::new();
     let face_topology = || {
-        topology_cell.get_or_init(|| {
+        topology_time.get_or_init(|| {
             let t = Instant::now();
-            let topology = if uses_parts {
-                let (topology, dual) = rayon::join(
-                    || FaceTopology::new(&work_triangles),
-                    || dual_graph(&work_positions, &work_triangles),
-                );
-                (topology, Some(dual))
-            } else {
-                (FaceTopology::new(&work_triangles), None)
-            };
-            let _ = topology_time.set(t.elapsed().as_secs_f64());
-            topology
+            rayon::join(
+                || rayon::join(|| work.face_adjacency(), || work.face_components()),
+                || uses_parts.then(|| work.dual()),
+            );
+            t.elapsed().as_secs_f64()
         });
     };
     let (band, fine_system) = if band_config.uses_proxy(work_positions.len()) && needs_fine {
         let mut fine_timings = Timings::default();
         let (band, fine) = rayon::join(
             || {
-                let band = compute_band(&work_positions, &work_triangles, &band_config);
+                let band = compute_band(work_positions, work_triangles, &band_config);
                 if band.is_ok() {
                     face_topology();
                 }
@@ -247,8 +242,8 @@ pub fn segment(
             },
             || {
                 let fine = prepare_fine(
-                    &work_positions,
-                    &work_triangles,
+                    work_positions,
+                    work_triangles,
                     band_config.mass,
                     &mut fine_timings,
                 );
@@ -265,7 +260,7 @@ pub fn segment(
         (band, Some(fine))
     } else {
         let (band, ()) = rayon::join(
-            || compute_band(&work_positions, &work_triangles, &band_config),
+            || compute_band(work_positions, work_triangles, &band_config),
             face_topology,
         );
         let band = band?;
@@ -273,10 +268,6 @@ pub fn segment(
         (band, None)
     };
     timings.record("face_topology", topology_time.get().copied().unwrap_or(0.0));
-    // Both branches succeeded, so one of them built it; the fallback is never taken.
-    let (topology, dual) = topology_cell
-        .into_inner()
-        .unwrap_or_else(|| (FaceTopology::new(&work_triangles), None));
 
     let n_zero = count_zero_eigenvalues(band.eigenvalues());
     let candidates = rank_gaps(band.eigenvalues(), config.gap_rule, config.k_range)?;
@@ -284,7 +275,7 @@ pub fn segment(
         config,
         &candidates,
         band.eigenvalues().len(),
-        positions.len(),
+        mesh.n_vertices(),
     )?;
     let k_max = ks.iter().copied().max().unwrap_or(1);
 
@@ -299,13 +290,13 @@ pub fn segment(
     let mut levels = Vec::with_capacity(ks.len());
     let mut parts_report = None;
     let mut chosen_k = ks[0];
-    if let (true, Some(dual)) = (uses_parts, dual.as_ref()) {
+    if uses_parts {
+        let dual = work.dual();
         let t = Instant::now();
         let refined = refinement.is_some().then_some(&fine);
         let (points, d) = band_embedding(&band, refined, n_zero, work_positions.len());
         let proxy = proxy_embedding(&band, n_zero);
         timings.push("embedding", t);
-        drop(work_positions);
         let t = Instant::now();
         let wanted = match config.k {
             KChoice::Auto => None,
@@ -322,7 +313,7 @@ pub fn segment(
             dual,
             &points,
             d,
-            &work_triangles,
+            work_triangles,
             source,
             wanted,
             &config.parts,
@@ -339,18 +330,16 @@ pub fn segment(
             vec![chosen_k]
         };
         for k in level_ks {
-            levels.push(parts_level(&found, k, &work_triangles, &order));
+            levels.push(parts_level(&found, k, work_triangles, &order));
         }
         parts_report = Some(found.report);
     } else {
-        drop(work_positions);
         for &k in &ks {
             levels.push(cluster_level(
                 &fine,
                 k,
                 n_zero,
-                &work_triangles,
-                &topology,
+                work,
                 &order,
                 config,
                 &mut timings,
@@ -359,7 +348,7 @@ pub fn segment(
     }
     Ok(Segmentation {
         n_zero_eigenvalues: n_zero,
-        n_components: topology.components.1,
+        n_components: work.face_components().1,
         candidates,
         chosen_k,
         refinement,
@@ -621,8 +610,7 @@ fn cluster_level(
     fine: &Eigenpairs,
     k: usize,
     n_zero: usize,
-    triangles: &[[u32; 3]],
-    topology: &FaceTopology,
+    mesh: &ManifoldMesh,
     order: &Reordering,
     config: &SegmentConfig,
     timings: &mut Timings,
@@ -643,16 +631,16 @@ fn cluster_level(
     timings.push("kmeans", t);
     let t = Instant::now();
     let faces = face_labels(
-        triangles,
+        mesh.triangles(),
         &clustering.labels,
         &points,
         d,
         &clustering.centroids,
     )?;
-    let split = split_by_components(&topology.components, &faces);
+    let split = split_by_components(mesh.face_components(), &faces);
     let mut faces = split.labels;
     let islands = if config.merge_islands {
-        merge_islands_on(&topology.adjacency, &mut faces, &IslandConfig::default())
+        merge_islands_on(mesh.face_adjacency(), &mut faces, &IslandConfig::default())
     } else {
         IslandReport::default()
     };

@@ -40,6 +40,9 @@ pub enum PipelineError {
     /// Options that cannot work together or for this mesh (e.g. k larger than the band).
     #[error("{0}")]
     InvalidOption(String),
+    /// The mesh crate refused a transformation of the mesh (a vertex renumbering).
+    #[error(transparent)]
+    Mesh(#[from] imseg_halfedge::MeshError),
 }
 
 impl PipelineError {

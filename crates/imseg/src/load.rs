@@ -4,14 +4,16 @@
 use std::path::{Path, PathBuf};
 
 use imseg_halfedge::io::Format;
-use imseg_halfedge::{CleanConfig, CleanReport, HalfedgeMesh, NonManifoldPolicy, TriangleSoup};
+use imseg_halfedge::{
+    CleanConfig, CleanReport, HalfedgeMesh, ManifoldMesh, NonManifoldPolicy, TriangleSoup,
+};
 
 use crate::cli::{CleanArgs, FormatArg};
 use crate::failure::{Classify, CmdResult, Failure, input};
 
-/// A mesh ready for the pipeline: the clean soup and what cleaning did (including the maps back
-/// to the file's numbering). The halfedge connectivity is [`build`] on demand: the pipeline
-/// builds the structures it needs from the soup, and cleaning guarantees the build succeeds.
+/// A mesh ready for the pipeline: the validated mesh and what cleaning did (including the maps
+/// back to the file's numbering). The halfedge connectivity is [`build`] on demand; the
+/// pipeline uses the mesh's own lazily built topology.
 #[derive(Debug)]
 pub struct Loaded {
     /// The file it came from.
@@ -24,8 +26,8 @@ pub struct Loaded {
     pub file_faces: usize,
     /// The triangles as read, for carrying per-face results back to the file's numbering.
     pub input: TriangleSoup,
-    /// Clean positions and triangles.
-    pub soup: TriangleSoup,
+    /// The clean mesh.
+    pub mesh: ManifoldMesh,
     /// Repairs and index maps.
     pub report: CleanReport,
 }
@@ -83,16 +85,15 @@ pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
         input_faces,
         file_faces,
         input: soup,
-        soup: cleaned.soup,
+        mesh: cleaned.mesh,
         report: cleaned.report,
     })
 }
 
-/// The halfedge connectivity of the clean soup. Cleaning (always with orientation repair here)
-/// promises a soup that builds, so a failure is reported as an input error, not a panic.
+/// The halfedge connectivity of the clean mesh. Cleaning (always with orientation repair here)
+/// promises a mesh that builds, so a failure is reported as an input error, not a panic.
 pub fn build(loaded: &Loaded) -> CmdResult<HalfedgeMesh> {
-    let soup = &loaded.soup;
-    HalfedgeMesh::from_triangles(soup.n_vertices(), &soup.triangles).input_err(format!(
+    loaded.mesh.halfedge().input_err(format!(
         "{}: cannot build the halfedge mesh",
         loaded.path.display()
     ))

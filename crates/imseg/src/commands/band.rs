@@ -42,7 +42,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
         return Err(input("--levels must list positive vertex counts"));
     }
     let loaded = load(&args.mesh, &args.clean)?;
-    let n = loaded.soup.n_vertices();
+    let n = loaded.mesh.n_vertices();
     if let Some(&t) = targets.iter().find(|&&t| t >= n) {
         return Err(input(format!(
             "level {t} is not below the mesh's {n} vertices: every level must decimate"
@@ -58,8 +58,8 @@ pub fn run(args: &BandArgs) -> CmdResult {
     let decimations = {
         let _stage = progress::stage(format!("decimating {n} vertices to {targets:?}"));
         decimate_levels_triangles(
-            &loaded.soup.triangles,
-            &loaded.soup.positions,
+            loaded.mesh.triangles(),
+            loaded.mesh.positions(),
             &targets,
             &dc,
         )
@@ -76,8 +76,8 @@ pub fn run(args: &BandArgs) -> CmdResult {
         let _stage = progress::stage(format!("band at full resolution ({n} vertices)"));
         let t = Instant::now();
         let pairs = band_on_mesh(
-            &loaded.soup.positions,
-            &loaded.soup.triangles,
+            loaded.mesh.positions(),
+            loaded.mesh.triangles(),
             &band_config,
             &mut Timings::default(),
         )
@@ -133,7 +133,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
     let report = json!({
         "file": args.mesh.display().to_string(),
         "vertices": n,
-        "faces": loaded.soup.n_faces(),
+        "faces": loaded.mesh.n_faces(),
         "reference": levels[0].name,
         "decimate_seconds": decimate_seconds,
         "levels": levels.iter().zip(&deviations).map(|(l, dev)| json!({

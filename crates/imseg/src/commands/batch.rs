@@ -388,7 +388,7 @@ fn segment_model(
     line: &mut SummaryLine,
 ) -> CmdResult<(Vec<u32>, serde_json::Value, TriangleSoup)> {
     let loaded = load(&model.path, &CleanArgs::default())?;
-    check_proxy(&ctx.config.band, loaded.soup.n_vertices())?;
+    check_proxy(&ctx.config.band, loaded.mesh.n_vertices())?;
     line.vertices = Some(loaded.input_vertices);
     line.faces = Some(loaded.input_faces);
     let truths = read_truths(model, &loaded)?;
@@ -408,8 +408,7 @@ fn segment_model(
             KChoice::Fixed(model_segments(&truths))
         }
     };
-    let result = segment(&loaded.soup.positions, &loaded.soup.triangles, &config)
-        .map_err(|e| mesh_failure(e, &loaded))?;
+    let result = segment(&loaded.mesh, &config).map_err(|e| mesh_failure(e, &loaded))?;
     let level = &result.levels[0];
     let labels = input_face_labels(
         &loaded.input.triangles,
@@ -470,8 +469,8 @@ fn model_report(
         "file": model.path.display().to_string(),
         "input_vertices": loaded.input_vertices,
         "input_faces": loaded.input_faces,
-        "vertices": loaded.soup.n_vertices(),
-        "faces": loaded.soup.n_faces(),
+        "vertices": loaded.mesh.n_vertices(),
+        "faces": loaded.mesh.n_faces(),
         "k_rule": ctx.k.name(),
         "settings": ctx.settings,
         "k": level.k,

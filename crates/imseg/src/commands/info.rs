@@ -25,8 +25,8 @@ pub fn run(args: &InfoArgs) -> CmdResult {
 
 /// All facts as one JSON object (the human report is rendered from it, so both agree).
 pub fn summarize(l: &Loaded, mesh: &HalfedgeMesh) -> serde_json::Value {
-    let positions = &l.soup.positions;
-    let triangles = &l.soup.triangles;
+    let positions = &l.mesh.positions();
+    let triangles = &l.mesh.triangles();
     let comps = mesh.components();
     let chi = mesh.euler_characteristic();
     let genus = mesh.genus();

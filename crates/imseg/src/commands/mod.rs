@@ -59,12 +59,12 @@ pub fn mesh_failure(e: PipelineError, loaded: &Loaded) -> Failure {
 
 /// "hint: … --weld joins them" when vertices that share a position were kept apart.
 pub fn weld_hint(loaded: &Loaded) -> Option<String> {
-    let shared = unwelded_vertices(&loaded.soup.positions);
+    let shared = unwelded_vertices(loaded.mesh.positions());
     (shared > 0).then(|| {
         format!(
             "hint: {shared} of {} vertices share their position with another vertex, so the \
              faces are not connected there; --weld joins them",
-            loaded.soup.n_vertices()
+            loaded.mesh.n_vertices()
         )
     })
 }

@@ -54,10 +54,9 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     }
     let config = config(args)?;
     let loaded = load(&mesh_path, &args.clean)?;
-    check_proxy(&config.band, loaded.soup.n_vertices())?;
+    check_proxy(&config.band, loaded.mesh.n_vertices())?;
     let result = {
-        let soup = &loaded.soup;
-        let n = soup.n_vertices();
+        let n = loaded.mesh.n_vertices();
         let _stage = progress::stage(if config.band.uses_proxy(n) {
             format!(
                 "segmenting {n} vertices (band on a {}-vertex proxy, then refinement)",
@@ -66,7 +65,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         } else {
             format!("segmenting {n} vertices")
         });
-        segment(&soup.positions, &soup.triangles, &config).map_err(|e| mesh_failure(e, &loaded))?
+        segment(&loaded.mesh, &config).map_err(|e| mesh_failure(e, &loaded))?
     };
     // Several components may be a soup that was never welded: say how to join it.
     let split = result
@@ -301,8 +300,8 @@ fn report(r: &Segmentation, loaded: &Loaded, input_labels: &[Vec<u32>]) -> serde
     let gaps: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
     json!({
         "file": loaded.path.display().to_string(),
-        "vertices": loaded.soup.n_vertices(),
-        "faces": loaded.soup.n_faces(),
+        "vertices": loaded.mesh.n_vertices(),
+        "faces": loaded.mesh.n_faces(),
         "input_vertices": loaded.input_vertices,
         "input_faces": loaded.input_faces,
         "proxy": r.band.proxy.as_ref().map(|d| json!({
@@ -348,8 +347,8 @@ fn human(r: &Segmentation, loaded: &Loaded) -> String {
         out,
         "{}: {} vertices, {} faces",
         loaded.path.display(),
-        loaded.soup.n_vertices(),
-        loaded.soup.n_faces()
+        loaded.mesh.n_vertices(),
+        loaded.mesh.n_faces()
     );
     match &r.band.proxy {
         Some(d) => {

@@ -27,7 +27,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     let loaded = load(&args.mesh, &args.clean)?;
     let mut config = band_config(&args.band)?;
     config.operator = operator(args.operator);
-    let n = loaded.soup.n_vertices();
+    let n = loaded.mesh.n_vertices();
     check_proxy(&config, n)?;
     let message = if config.uses_proxy(n) {
         format!(
@@ -39,10 +39,10 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     };
     let band = {
         let _stage = progress::stage(message);
-        compute_band(&loaded.soup.positions, &loaded.soup.triangles, &config)
+        compute_band(loaded.mesh.positions(), loaded.mesh.triangles(), &config)
             .map_err(|e| mesh_failure(e, &loaded))?
     };
-    let report = report(&band, n, loaded.soup.n_faces(), args);
+    let report = report(&band, n, loaded.mesh.n_faces(), args);
     if let Some(p) = &args.plot {
         let svg = plot(&band, &report, &crate::plot::file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;

@@ -2,9 +2,9 @@
 //! faces sharing a mesh edge, with that edge's length, the angle between the two face normals
 //! and whether the fold is concave.
 
-use imseg_halfedge::geometry::{dot, face_area, face_normal, norm, vector};
+use crate::geometry::{dot, face_area, face_normal, norm, vector};
 
-use crate::labels::{for_each_edge_group, sorted_edge_faces};
+use crate::topology::{for_each_edge_group, sorted_edge_faces};
 
 /// One edge of the dual graph: two faces sharing a mesh edge.
 #[derive(Debug, Clone, Copy, PartialEq)]
