@@ -93,6 +93,72 @@ pub fn subspace_iteration(
     let l = Csr::new(l, "L")?;
     let n = l.n;
     let m = MassOp::new(mass, n)?;
+    check_inputs(x0, n, nev, factorization)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let mut stats = SolveStats {
+        residual_floor: rounding_floor(&l, &m),
+        ..SolveStats::default()
+    };
+    let mut space = SearchSpace::start(&l, &m, x0, config.accelerate, &mut rng);
+    stats.residual_history.push(max_wanted(&space.res, nev));
+    // The enlarged search space holds nearly parallel directions; once the residual is down to
+    // the accuracy of the solves (about ε·κ(L − σM)), it stops helping and its rounding can
+    // stall the residual, so a step that fails to halve the residual switches to plain steps.
+    let mut stalled = false;
+    loop {
+        let out_of_steps = stats.iterations >= config.max_iterations;
+        let locked = space.locked(&l, &m, nev, config.tol, stats.residual_floor, out_of_steps);
+        if locked >= nev {
+            break;
+        }
+        if out_of_steps {
+            let partial = pack(space.s, &space.vals, &space.res, nev, config.tol, stats);
+            return Err(EigenError::NotConverged {
+                nev,
+                n_converged: partial.n_converged,
+                max_residual: max_wanted(&partial.residuals, nev),
+                partial: Box::new(partial),
+            });
+        }
+        // The first step is plain: the prolongated start carries large high-frequency errors
+        // that a search space containing it would mix back into the Ritz vectors.
+        let accelerate = config.accelerate && !stalled && stats.iterations > 0;
+        space.inverse_step(&m, factorization, locked, accelerate, &mut stats);
+        let theta = if accelerate {
+            space.accelerated_ritz(&l, &m, locked)
+        } else {
+            space.plain_ritz(&l, &m, locked)
+        };
+        space.take_ritz(&l, &m, locked, theta, &mut rng);
+
+        let now = max_wanted(&space.res, nev);
+        let before = stats
+            .residual_history
+            .last()
+            .copied()
+            .unwrap_or(f64::INFINITY);
+        if accelerate && now > 0.5 * before {
+            stalled = true;
+        }
+        stats.residual_history.push(now);
+    }
+    Ok(pack(
+        space.s,
+        &space.vals,
+        &space.res,
+        nev,
+        config.tol,
+        stats,
+    ))
+}
+
+/// The start block's shape and entries and the factorization's size against the problem.
+fn check_inputs(
+    x0: &Block,
+    n: usize,
+    nev: usize,
+    factorization: &Factorization,
+) -> Result<(), EigenError> {
     let p = x0.n_cols();
     check_block(x0, n, p)?;
     crate::lanczos::check_nev(nev, n)?;
@@ -115,186 +181,223 @@ pub fn subspace_iteration(
             "start block has non-finite entries".into(),
         ));
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let mut stats = SolveStats {
-        residual_floor: rounding_floor(&l, &m),
-        ..SolveStats::default()
-    };
-    let floor = stats.residual_floor;
+    Ok(())
+}
 
-    // One search-space buffer `s` for the whole solve, columns [X_locked | X_active | P | Y]:
-    // the p Ritz vectors X first, then (accelerated) the previous update directions P, then the
-    // new block Y; `ls` holds L·X in the same columns and the L-images of the orthogonalized
-    // new directions after them. Keeping X inside the search space means the Rayleigh–Ritz
-    // rotation writes the new X (and P) in place, with no copies in or out. `Block`s rather
-    // than `Mat::zeros`: a zeroed `Vec` comes from the allocator as untouched pages, so the
-    // gigabyte of buffers at 1M vertices is not written twice.
-    let width = if config.accelerate { 3 * p } else { 2 * p };
-    let mut s = Block::zeros(n, width);
-    let mut ls = Block::zeros(n, width);
-    let mut p_cols = 0;
+/// The iteration's state: one search-space buffer `s` for the whole solve, columns
+/// `[X_locked | X_active | P | Y]` — the p Ritz vectors X first, then (accelerated) the previous
+/// update directions P, then the new block Y; `ls` holds L·X in the same columns and the
+/// L-images of the orthogonalized new directions after them. Keeping X inside the search space
+/// means the Rayleigh–Ritz rotation writes the new X (and P) in place, with no copies in or
+/// out. `Block`s rather than `Mat::zeros`: a zeroed `Vec` comes from the allocator as untouched
+/// pages, so the gigabyte of buffers at 1M vertices is not written twice.
+struct SearchSpace {
+    s: Block,
+    ls: Block,
+    /// Ritz vectors (block width).
+    p: usize,
+    /// Update directions P currently held after the Ritz vectors.
+    p_cols: usize,
+    /// Ritz values and residuals of the p Ritz vectors, ascending.
+    vals: Vec<f64>,
+    res: Vec<f64>,
+}
 
-    // M-orthonormalize the start block and take its Ritz pairs. SVQB drops dependent columns;
-    // then the Gram–Schmidt path refills them with random vectors.
-    copy(s.mat_mut().subcols_mut(0, p), x0.mat());
-    let norms0 = m_norms(&m, x0.mat());
-    let floors: Vec<f64> = norms0.iter().map(|v| 1e-10 * v).collect();
-    let (rank, _) = svqb(&m, s.mat_mut().subcols_mut(0, p), None, &floors, None);
-    if rank < p {
-        let mut w = x0.mat().to_owned();
-        let empty = Mat::<f64>::zeros(n, 0);
-        orthonormalize_block(&m, empty.as_ref(), &mut w, &norms0, &mut rng);
-        copy(s.mat_mut().subcols_mut(0, p), w.as_ref());
+impl SearchSpace {
+    /// M-orthonormalizes the start block and takes its Ritz pairs. SVQB drops dependent
+    /// columns; then the Gram–Schmidt path refills them with random vectors.
+    fn start(
+        l: &Csr<'_>,
+        m: &MassOp<'_>,
+        x0: &Block,
+        accelerate: bool,
+        rng: &mut ChaCha8Rng,
+    ) -> Self {
+        let (n, p) = (x0.n_rows(), x0.n_cols());
+        let width = if accelerate { 3 * p } else { 2 * p };
+        let mut s = Block::zeros(n, width);
+        let mut ls = Block::zeros(n, width);
+        copy(s.mat_mut().subcols_mut(0, p), x0.mat());
+        let norms0 = m_norms(m, x0.mat());
+        let floors: Vec<f64> = norms0.iter().map(|v| 1e-10 * v).collect();
+        let (rank, _) = svqb(m, s.mat_mut().subcols_mut(0, p), None, &floors, None);
+        if rank < p {
+            let mut w = x0.mat().to_owned();
+            let empty = Mat::<f64>::zeros(n, 0);
+            orthonormalize_block(m, empty.as_ref(), &mut w, &norms0, rng);
+            copy(s.mat_mut().subcols_mut(0, p), w.as_ref());
+        }
+        apply_csr(l, s.mat().subcols(0, p), ls.mat_mut().subcols_mut(0, p));
+        let vals = rayleigh_ritz_orthonormal(
+            s.mat_mut().subcols_mut(0, p),
+            ls.mat_mut().subcols_mut(0, p),
+            p,
+        );
+        let res = residual_norms(m, s.mat().subcols(0, p), ls.mat().subcols(0, p), &vals);
+        Self {
+            s,
+            ls,
+            p,
+            p_cols: 0,
+            vals,
+            res,
+        }
     }
-    apply_csr(&l, s.mat().subcols(0, p), ls.mat_mut().subcols_mut(0, p));
-    let mut vals = rayleigh_ritz_orthonormal(
-        s.mat_mut().subcols_mut(0, p),
-        ls.mat_mut().subcols_mut(0, p),
-        p,
-    );
-    let mut res = residual_norms(&m, s.mat().subcols(0, p), ls.mat().subcols(0, p), &vals);
-    stats.residual_history.push(max_wanted(&res, nev));
-    // The enlarged search space holds nearly parallel directions; once the residual is down to
-    // the accuracy of the solves (about ε·κ(L − σM)), it stops helping and its rounding can
-    // stall the residual, so a step that fails to halve the residual switches to plain steps.
-    let mut stalled = false;
 
-    loop {
-        let mut locked = count_accepted(&res, &vals, config.tol, floor).min(p);
-        if locked >= nev || stats.iterations >= config.max_iterations {
-            // The carried L-images drift by rounding over the rotations: the verdict on the
-            // wanted pairs comes from fresh products.
-            refresh(&l, &m, &s, &mut ls, &vals, &mut res, nev);
-            locked = count_accepted(&res, &vals, config.tol, floor).min(p);
+    /// How many leading pairs meet the tolerance. When that is all the wanted ones, or no step
+    /// is left, the verdict comes from fresh products: the carried L-images drift by rounding
+    /// over the rotations.
+    fn locked(
+        &mut self,
+        l: &Csr<'_>,
+        m: &MassOp<'_>,
+        nev: usize,
+        tol: f64,
+        floor: f64,
+        out_of_steps: bool,
+    ) -> usize {
+        let mut locked = count_accepted(&self.res, &self.vals, tol, floor).min(self.p);
+        if locked >= nev || out_of_steps {
+            refresh(l, m, &self.s, &mut self.ls, &self.vals, &mut self.res, nev);
+            locked = count_accepted(&self.res, &self.vals, tol, floor).min(self.p);
         }
-        if locked >= nev {
-            break;
-        }
-        if stats.iterations >= config.max_iterations {
-            let partial = pack(s, &vals, &res, nev, config.tol, stats);
-            return Err(EigenError::NotConverged {
-                nev,
-                n_converged: partial.n_converged,
-                max_residual: max_wanted(&partial.residuals, nev),
-                partial: Box::new(partial),
-            });
-        }
-        let active = p - locked;
+        locked
+    }
 
-        // Inverse iteration on the active (unlocked) columns only: Y = A⁻¹ M X_active, after
-        // P when accelerating. The first step is plain: the prolongated start carries large
-        // high-frequency errors that a search space containing it would mix back into the
-        // Ritz vectors.
-        let accelerate = config.accelerate && !stalled && stats.iterations > 0;
+    /// Inverse iteration on the active (unlocked) columns only: `Y = A⁻¹ M X_active`, written
+    /// after P when accelerating (P is dropped otherwise).
+    fn inverse_step(
+        &mut self,
+        m: &MassOp<'_>,
+        factorization: &Factorization,
+        locked: usize,
+        accelerate: bool,
+        stats: &mut SolveStats,
+    ) {
+        let active = self.p - locked;
         if !accelerate {
-            p_cols = 0;
+            self.p_cols = 0;
         }
-        let y0 = p + p_cols;
-        {
-            let (xs, mut rest) = s.mat_mut().split_at_col_mut(y0);
-            let mut y = rest.rb_mut().subcols_mut(0, active);
-            apply_m(&m, xs.rb().subcols(locked, active), y.rb_mut());
-            let t = Instant::now();
-            factorization.solve_mat_in_place(y);
-            stats.solve_seconds += t.elapsed().as_secs_f64();
-        }
+        let y0 = self.p + self.p_cols;
+        let (xs, mut rest) = self.s.mat_mut().split_at_col_mut(y0);
+        let mut y = rest.rb_mut().subcols_mut(0, active);
+        apply_m(m, xs.rb().subcols(locked, active), y.rb_mut());
+        let t = Instant::now();
+        factorization.solve_mat_in_place(y);
+        stats.solve_seconds += t.elapsed().as_secs_f64();
         stats.iterations += 1;
         stats.block_solves += 1;
         stats.operator_applications += active;
-        let mut theta = if accelerate {
-            // The Ritz vectors over [X_active, P, Y] are at least as good as over Y alone, and
-            // the update directions P add CG-like momentum (Knyazev 2001). P is kept across
-            // locking: its locked directions are removed by the orthogonalization.
-            let rank = orthonormalize_against(&m, s.mat_mut().subcols_mut(0, y0 + active), p);
-            apply_csr(
-                &l,
-                s.mat().subcols(p, rank),
-                ls.mat_mut().subcols_mut(p, rank),
-            );
-            let q = active + rank;
-            let (theta, u) = ritz_known_head(
-                s.mat().subcols(locked, q),
-                ls.mat().subcols(locked, q),
-                &vals[locked..],
-                active,
-            );
-            // X_new = [X_active, D]·U and P_new = D·U_D (its part along the new directions D),
-            // written in place into the X and P columns.
-            p_cols = active.min(rank);
-            let r = theta.len();
-            let w = Mat::<f64>::from_fn(q, r + p_cols, |i, j| {
-                if j < r {
-                    u[(i, j)]
-                } else if i >= active {
-                    u[(i, j - r)]
-                } else {
-                    0.0
-                }
-            });
-            rotate_in_place(s.mat_mut().subcols_mut(locked, q), w.as_ref());
-            rotate_in_place(ls.mat_mut().subcols_mut(locked, q), u.as_ref());
-            theta
-        } else {
-            let (xs, mut ys) = s.mat_mut().split_at_col_mut(p);
-            let (lxs, mut lys) = ls.mat_mut().split_at_col_mut(p);
-            let mut sy = ys.rb_mut().subcols_mut(0, active);
-            // Classical Gram–Schmidt twice against the locked vectors (Giraud et al. 2005).
-            orth_against_passes(&m, xs.rb().subcols(0, locked), sy.rb_mut(), 2);
-            apply_csr(&l, sy.rb(), lys.rb_mut().subcols_mut(0, active));
-            let (rank, _) = svqb(
-                &m,
-                sy.rb_mut(),
-                Some(lys.rb_mut().subcols_mut(0, active)),
-                &vec![0.0; active],
-                None,
-            );
-            let theta = rayleigh_ritz_orthonormal(
-                ys.rb_mut().subcols_mut(0, rank),
-                lys.rb_mut().subcols_mut(0, rank),
-                active,
-            );
-            let r = theta.len();
-            let mut xs = xs;
-            let mut lxs = lxs;
-            copy(xs.rb_mut().subcols_mut(locked, r), ys.rb().subcols(0, r));
-            copy(lxs.rb_mut().subcols_mut(locked, r), lys.rb().subcols(0, r));
-            theta
-        };
+    }
+
+    /// Rayleigh–Ritz over `[X_active, P, Y]`: the Ritz vectors are at least as good as over Y
+    /// alone, and the update directions P add CG-like momentum (Knyazev 2001). P is kept across
+    /// locking: its locked directions are removed by the orthogonalization. Writes
+    /// `X_new = [X_active, D]·U` and `P_new = D·U_D` (the part along the new directions D) in
+    /// place into the X and P columns; returns the Ritz values.
+    fn accelerated_ritz(&mut self, l: &Csr<'_>, m: &MassOp<'_>, locked: usize) -> Vec<f64> {
+        let (p, active) = (self.p, self.p - locked);
+        let y0 = p + self.p_cols;
+        let (s, ls) = (&mut self.s, &mut self.ls);
+        let rank = orthonormalize_against(m, s.mat_mut().subcols_mut(0, y0 + active), p);
+        apply_csr(
+            l,
+            s.mat().subcols(p, rank),
+            ls.mat_mut().subcols_mut(p, rank),
+        );
+        let q = active + rank;
+        let (theta, u) = ritz_known_head(
+            s.mat().subcols(locked, q),
+            ls.mat().subcols(locked, q),
+            &self.vals[locked..],
+            active,
+        );
+        self.p_cols = active.min(rank);
+        let r = theta.len();
+        let w = Mat::<f64>::from_fn(q, r + self.p_cols, |i, j| {
+            if j < r {
+                u[(i, j)]
+            } else if i >= active {
+                u[(i, j - r)]
+            } else {
+                0.0
+            }
+        });
+        rotate_in_place(s.mat_mut().subcols_mut(locked, q), w.as_ref());
+        rotate_in_place(ls.mat_mut().subcols_mut(locked, q), u.as_ref());
+        theta
+    }
+
+    /// Rayleigh–Ritz over the new block alone, after classical Gram–Schmidt twice against the
+    /// locked vectors (Giraud et al. 2005); the Ritz vectors replace the active ones. Returns
+    /// the Ritz values.
+    fn plain_ritz(&mut self, l: &Csr<'_>, m: &MassOp<'_>, locked: usize) -> Vec<f64> {
+        let (p, active) = (self.p, self.p - locked);
+        let (mut xs, mut ys) = self.s.mat_mut().split_at_col_mut(p);
+        let (mut lxs, mut lys) = self.ls.mat_mut().split_at_col_mut(p);
+        let mut sy = ys.rb_mut().subcols_mut(0, active);
+        orth_against_passes(m, xs.rb().subcols(0, locked), sy.rb_mut(), 2);
+        apply_csr(l, sy.rb(), lys.rb_mut().subcols_mut(0, active));
+        let (rank, _) = svqb(
+            m,
+            sy.rb_mut(),
+            Some(lys.rb_mut().subcols_mut(0, active)),
+            &vec![0.0; active],
+            None,
+        );
+        let theta = rayleigh_ritz_orthonormal(
+            ys.rb_mut().subcols_mut(0, rank),
+            lys.rb_mut().subcols_mut(0, rank),
+            active,
+        );
+        let r = theta.len();
+        copy(xs.rb_mut().subcols_mut(locked, r), ys.rb().subcols(0, r));
+        copy(lxs.rb_mut().subcols_mut(locked, r), lys.rb().subcols(0, r));
+        theta
+    }
+
+    /// Takes the active block's new Ritz values `theta` with their residuals, sorted in with
+    /// the locked pairs. If the search space lost rank (a degenerate start or a solve at
+    /// rounding level), random columns M-orthogonal to the rest fill it first, then
+    /// Rayleigh–Ritz of the active block.
+    fn take_ritz(
+        &mut self,
+        l: &Csr<'_>,
+        m: &MassOp<'_>,
+        locked: usize,
+        mut theta: Vec<f64>,
+        rng: &mut ChaCha8Rng,
+    ) {
+        let (p, active) = (self.p, self.p - locked);
         if theta.len() < active {
-            // The search space lost rank (a degenerate start or a solve at rounding level):
-            // random columns M-orthogonal to the rest, then Rayleigh–Ritz of the active block.
-            refill(&l, &m, &mut s, &mut ls, p, locked + theta.len(), &mut rng);
-            p_cols = 0;
+            refill(
+                l,
+                m,
+                &mut self.s,
+                &mut self.ls,
+                p,
+                locked + theta.len(),
+                rng,
+            );
+            self.p_cols = 0;
             theta = rayleigh_ritz_orthonormal(
-                s.mat_mut().subcols_mut(locked, active),
-                ls.mat_mut().subcols_mut(locked, active),
+                self.s.mat_mut().subcols_mut(locked, active),
+                self.ls.mat_mut().subcols_mut(locked, active),
                 active,
             );
         }
         let res_a = residual_norms(
-            &m,
-            s.mat().subcols(locked, theta.len()),
-            ls.mat().subcols(locked, theta.len()),
+            m,
+            self.s.mat().subcols(locked, theta.len()),
+            self.ls.mat().subcols(locked, theta.len()),
             &theta,
         );
-        vals.truncate(locked);
-        vals.extend_from_slice(&theta);
-        res.truncate(locked);
-        res.extend_from_slice(&res_a);
-        sort_pairs(&mut vals, &mut res, &mut s, &mut ls);
-
-        let now = max_wanted(&res, nev);
-        let before = stats
-            .residual_history
-            .last()
-            .copied()
-            .unwrap_or(f64::INFINITY);
-        if accelerate && now > 0.5 * before {
-            stalled = true;
-        }
-        stats.residual_history.push(now);
+        self.vals.truncate(locked);
+        self.vals.extend_from_slice(&theta);
+        self.res.truncate(locked);
+        self.res.extend_from_slice(&res_a);
+        sort_pairs(&mut self.vals, &mut self.res, &mut self.s, &mut self.ls);
     }
-    Ok(pack(s, &vals, &res, nev, config.tol, stats))
 }
 
 /// M-orthonormalizes the new directions `D = s[:, p..]` against the M-orthonormal `X =
