@@ -28,7 +28,7 @@ want() { for p in "${parts[@]}"; do [ "$p" = all ] || [ "$p" = "$1" ] && return 
 echo "# imseg benchmarks, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 
 if want crates; then
-    for b in "imseg-laplacian assembly" "imseg-lanczos eigen" "imseg-decimate decimate" "imseg render"; do
+    for b in "imseg-laplacian assembly" "imseg-lanczos eigen" "imseg-decimate decimate" "imseg-render render"; do
         set -- $b
         echo; echo "## cargo bench -p $1 --bench $2 (load average $(cut -d' ' -f1-3 /proc/loadavg))"
         cargo bench -j 2 -p "$1" --bench "$2" 2>"$OUT/$2.stderr" | tee "$OUT/$2.log" || echo "($1 $2 failed, see $OUT/$2.stderr)"

@@ -1,14 +1,9 @@
 //! Render time of a ~1M-triangle mesh to three 1024² views (the `imseg render` defaults):
-//! `cargo bench -p imseg --bench render`. Prints the median wall time of several runs.
+//! `cargo bench -p imseg-render --bench render`. Prints the median wall time of several runs.
 
 use std::time::Instant;
 
-// The binary crate has no library target, so the bench compiles the module itself.
-#[path = "../src/render.rs"]
-#[allow(dead_code)]
-mod render;
-
-use render::{RenderOptions, label_colors, render};
+use imseg_render::{RenderOptions, label_colors, render};
 
 /// A UV sphere with `slices` around y and `stacks` from pole to pole, radius 1, with a ripple
 /// so that shading varies; labels: 8 longitude sectors times 2 hemispheres.
@@ -79,21 +74,28 @@ fn main() {
     let mut pixels = 0;
     let labelled = median_seconds(7, || {
         pixels = render(&pos, &tris, &colors, Some(&labels), &options)
+            .unwrap()
             .rgb
             .len()
             / 3;
     });
     println!("with labels and boundary lines: median {labelled:.3} s ({pixels} pixels)");
     let plain = median_seconds(7, || {
-        pixels = render(&pos, &tris, &colors, None, &options).rgb.len() / 3;
+        pixels = render(&pos, &tris, &colors, None, &options)
+            .unwrap()
+            .rgb
+            .len()
+            / 3;
     });
     println!("without labels: median {plain:.3} s");
-    let ss1 = RenderOptions {
-        supersample: 1,
-        ..options.clone()
-    };
+    let mut ss1 = options.clone();
+    ss1.supersample = 1;
     let single = median_seconds(7, || {
-        pixels = render(&pos, &tris, &colors, Some(&labels), &ss1).rgb.len() / 3;
+        pixels = render(&pos, &tris, &colors, Some(&labels), &ss1)
+            .unwrap()
+            .rgb
+            .len()
+            / 3;
     });
     println!("with labels, supersample 1: median {single:.3} s");
 }
