@@ -11,9 +11,7 @@ mod load;
 mod lock;
 mod output;
 mod parts_out;
-mod plot;
 mod progress;
-mod render;
 
 use std::io::Write as _;
 use std::process::ExitCode;

@@ -13,12 +13,12 @@ use imseg_halfedge::io::{
     write_obj_with_attributes, write_off, write_ply, write_stl,
 };
 use imseg_halfedge::parts::{Part, split_parts, vertex_labels};
+use imseg_render::label_colors;
 use serde_json::json;
 
 use crate::cli::PartsFormat;
 use crate::failure::{Classify, CmdResult, input};
 use crate::output::Guard;
-use crate::render::label_colors;
 
 /// Which per-part outputs a command writes.
 #[derive(Debug, Clone, Default)]

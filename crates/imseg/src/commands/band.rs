@@ -4,17 +4,17 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use imseg_decimate::{DecimateConfig, decimate_levels_triangles};
+use imseg_render::{StudyLevel, band_study_panels, plot_svg};
 use imseg_segment::band::band_on_mesh;
 use imseg_segment::timing::Timings;
 use serde_json::json;
 
 use crate::cli::BandArgs;
 use crate::commands::options::{decimator, mass};
-use crate::commands::{pipeline_failure, print_json, print_text};
+use crate::commands::{file_name, pipeline_failure, print_json, print_text};
 use crate::failure::{CmdResult, Failure, input};
 use crate::load::load;
 use crate::output::Guard;
-use crate::plot::{Panel, Series, render};
 use crate::progress;
 
 /// One level of the study.
@@ -126,7 +126,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
         guard.write(p, |w| w.write_all(csv.as_bytes()))?;
     }
     if let Some(p) = &args.plot {
-        let svg = plot(&levels, &deviations, &crate::plot::file_name(&args.mesh));
+        let svg = plot(&levels, &deviations, &file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
     }
     guard.commit()?;
@@ -207,52 +207,29 @@ fn leading_within(dev: &[f64], tol: f64) -> usize {
     dev.iter().skip(1).take_while(|&&d| d <= tol).count()
 }
 
-/// The points of one level's line, from its index and data.
-type PointsOf<'a> = dyn Fn(usize, &Level) -> Vec<(f64, f64)> + 'a;
-
+/// The bands of all levels and their deviations from the first (the paper's Figure 3).
 fn plot(levels: &[Level], deviations: &[Vec<f64>], title: &str) -> String {
-    let series = |f: &PointsOf| -> Vec<Series> {
-        levels
-            .iter()
-            .enumerate()
-            .map(|(i, l)| Series {
-                label: if l.name.starts_with("full") {
-                    l.name.clone()
-                } else {
-                    format!("{} v", l.name)
-                },
-                points: f(i, l),
-            })
-            .collect()
-    };
-    let top = Panel {
-        title: format!("band across decimation levels: {title}"),
-        x_label: "index".into(),
-        y_label: "eigenvalue".into(),
-        series: series(&|_, l| {
-            l.eigenvalues
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| (i as f64, v))
-                .collect()
-        }),
-        marks: Vec::new(),
-    };
-    let bottom = Panel {
-        title: format!("relative deviation from '{}'", levels[0].name),
-        x_label: "index".into(),
-        y_label: "|λ − λ_ref| / λ_ref".into(),
-        series: series(&|li, _| {
-            deviations[li]
-                .iter()
-                .enumerate()
-                .skip(1)
-                .map(|(i, &d)| (i as f64, d))
-                .collect()
-        }),
-        marks: Vec::new(),
-    };
-    render(&[top, bottom])
+    let labels: Vec<String> = levels
+        .iter()
+        .map(|l| {
+            if l.name.starts_with("full") {
+                l.name.clone()
+            } else {
+                format!("{} v", l.name)
+            }
+        })
+        .collect();
+    let study: Vec<StudyLevel<'_>> = levels
+        .iter()
+        .zip(&labels)
+        .zip(deviations)
+        .map(|((l, label), dev)| StudyLevel {
+            label,
+            eigenvalues: &l.eigenvalues,
+            deviations: dev,
+        })
+        .collect();
+    plot_svg(&band_study_panels(title, &levels[0].name, &study))
 }
 
 #[cfg(test)]

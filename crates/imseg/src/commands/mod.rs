@@ -85,6 +85,14 @@ fn unwelded_vertices(positions: &[[f64; 3]]) -> usize {
     shared
 }
 
+/// The file name of `path` without folders, for plot titles.
+pub fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
 /// Prints a JSON value as one line on stdout.
 pub fn print_json(value: &serde_json::Value) -> CmdResult {
     print_text(&format!("{value}\n"))

@@ -1,18 +1,19 @@
 //! `imseg render`: a segmentation as a picture.
 
+use std::io;
 use std::path::Path;
 
 use imseg_halfedge::TriangleSoup;
+use imseg_render::{
+    Image, MAX_SAMPLES, RenderOptions, UpAxis, label_colors, render, samples, write_png,
+};
 
 use crate::cli::{CleanArgs, PictureArgs, RenderArgs, UpArg};
 use crate::commands::eval::read_labels;
-use crate::failure::{CmdResult, input};
+use crate::failure::{Classify, CmdResult, input};
 use crate::load::load;
 use crate::output::Guard;
 use crate::progress;
-use crate::render::{
-    Image, MAX_SAMPLES, RenderOptions, UpAxis, label_colors, render, samples, write_png,
-};
 
 /// Runs `imseg render`.
 pub fn run(args: &RenderArgs) -> CmdResult {
@@ -69,18 +70,17 @@ pub fn check_picture(p: &PictureArgs) -> CmdResult {
 
 /// The renderer's options for the picture flags.
 fn options(p: &PictureArgs) -> RenderOptions {
-    RenderOptions {
-        width: p.size,
-        height: p.size,
-        views: p.views,
-        boundary_lines: !p.no_boundaries,
-        up_axis: match p.up {
-            UpArg::X => UpAxis::X,
-            UpArg::Y => UpAxis::Y,
-            UpArg::Z => UpAxis::Z,
-        },
-        ..RenderOptions::default()
-    }
+    let mut o = RenderOptions::default();
+    o.width = p.size;
+    o.height = p.size;
+    o.views = p.views;
+    o.boundary_lines = !p.no_boundaries;
+    o.up_axis = match p.up {
+        UpArg::X => UpAxis::X,
+        UpArg::Y => UpAxis::Y,
+        UpArg::Z => UpAxis::Z,
+    };
+    o
 }
 
 /// Renders `soup` coloured by per-face `labels` and writes the PNG.
@@ -102,6 +102,10 @@ pub fn write_picture(
             Some(labels),
             &options,
         )
+        // The options were checked and the mesh loaded and cleaned, so this is not expected;
+        // the error names what is wrong with the input.
+        .input_err(format!("cannot render {}", path.display()))?
     };
-    guard.write(path, |w| write_png(&image, w))
+    // The writer's errors as I/O errors of the output, as the guard expects.
+    guard.write(path, |w| write_png(&image, w).map_err(io::Error::other))
 }

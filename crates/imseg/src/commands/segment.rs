@@ -4,6 +4,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use imseg_halfedge::io::{PlyOptions, write_ply, write_seg};
+use imseg_render::{label_colors, palette};
 use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::{KChoice, Level, SegmentConfig, Segmentation, input_face_labels, segment};
@@ -18,7 +19,6 @@ use crate::load::{Loaded, load};
 use crate::output::Guard;
 use crate::parts_out::PartsOutputs;
 use crate::progress;
-use crate::render::{label_colors, palette};
 
 /// Where the outputs go.
 struct Outputs {

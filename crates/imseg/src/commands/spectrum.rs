@@ -2,17 +2,17 @@
 
 use std::fmt::Write as _;
 
+use imseg_render::{band_panel, plot_svg};
 use imseg_segment::gaps::{GapRule, rank_gaps};
 use imseg_segment::{Band, compute_band};
 use serde_json::json;
 
 use crate::cli::SpectrumArgs;
 use crate::commands::options::{band_config, check_proxy, operator};
-use crate::commands::{mesh_failure, print_json, print_text};
+use crate::commands::{file_name, mesh_failure, print_json, print_text};
 use crate::failure::{CmdResult, input};
 use crate::load::load;
 use crate::output::Guard;
-use crate::plot::{Panel, Series, render};
 use crate::progress;
 
 /// Runs `imseg spectrum`.
@@ -44,7 +44,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     };
     let report = report(&band, n, loaded.soup.n_faces(), args);
     if let Some(p) = &args.plot {
-        let svg = plot(&band, &report, &crate::plot::file_name(&args.mesh));
+        let svg = plot(&band, &report, &file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
     }
     guard.commit()?;
@@ -171,30 +171,20 @@ fn human(r: &serde_json::Value) -> String {
 
 /// The band against its index with the three best gaps shaded (the paper's Figure 1).
 fn plot(band: &Band, report: &serde_json::Value, title: &str) -> String {
-    let values = band.eigenvalues();
-    let marks = report["candidates"]
+    let gaps: Vec<usize> = report["candidates"]
         .as_array()
         .map(|a| {
             a.iter()
                 .take(3)
                 .filter_map(|c| c["k"].as_u64())
-                .map(|k| (k as f64 - 1.0, k as f64, format!("k={k}")))
+                .map(|k| k as usize)
                 .collect()
         })
         .unwrap_or_default();
-    let panel = Panel {
-        title: format!("band of {title}"),
-        x_label: "index".into(),
-        y_label: "eigenvalue".into(),
-        series: vec![Series {
-            label: format!("{} vertices", band.solved_vertices),
-            points: values
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| (i as f64, v))
-                .collect(),
-        }],
-        marks,
-    };
-    render(&[panel])
+    plot_svg(&[band_panel(
+        title,
+        band.eigenvalues(),
+        band.solved_vertices,
+        &gaps,
+    )])
 }
