@@ -1,19 +1,21 @@
-//! Small SVG line plots: the band (the paper's Figure 1) and the band-preservation study
-//! (Figure 3). Hand-written SVG: no plotting dependency, no fonts to ship, opens in any browser.
+//! Small SVG line plots: panels of lines with axes, ticks, a legend and shaded intervals,
+//! stacked vertically. Hand-written SVG: no plotting dependency, no fonts to ship, opens in
+//! any browser. The text is a pure function of the panels (numbers printed with fixed
+//! precision), so the same data give the same bytes.
 
 use std::fmt::Write;
 
 /// One line of a plot.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Series {
     /// Legend label.
     pub label: String,
-    /// Points (x, y).
+    /// Points (x, y), joined in this order; non-finite points are skipped.
     pub points: Vec<(f64, f64)>,
 }
 
 /// A panel: axes, several series, optional vertical markers.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Panel {
     /// Title above the panel.
     pub title: String,
@@ -23,7 +25,8 @@ pub struct Panel {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
-    /// Marked intervals on the x axis (e.g. the large gaps), drawn as shaded bands.
+    /// Marked intervals `(from, to, label)` on the x axis (e.g. the large gaps), drawn as
+    /// shaded bands with the label on top.
     pub marks: Vec<(f64, f64, String)>,
 }
 
@@ -37,16 +40,13 @@ const MARGIN_R: f64 = 150.0;
 const MARGIN_T: f64 = 36.0;
 const MARGIN_B: f64 = 48.0;
 
-/// The file name of `path` without folders, for plot titles.
-pub fn file_name(path: &std::path::Path) -> String {
-    path.file_name().map_or_else(
-        || path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    )
-}
-
-/// Renders panels stacked vertically into one SVG document.
-pub fn render(panels: &[Panel]) -> String {
+/// The SVG document of `panels` stacked vertically, each 640 × 360 px: a white page, per
+/// panel a title, the marks as shaded bands, a framed plot area with about six round ticks on
+/// each axis, one polyline with dots per series (non-finite points are left out) and a legend.
+/// The y axis starts at zero when the data nearly do (a band starts at λ₀ ≈ 0). Text is
+/// escaped (`&`, `<`, `>`), so any label is safe.
+#[must_use]
+pub fn plot_svg(panels: &[Panel]) -> String {
     let height = PANEL_H * panels.len() as f64;
     let mut s = String::new();
     let _ = writeln!(
@@ -264,7 +264,7 @@ mod tests {
             marks: vec![(0.2, 0.4, "k=3".into())],
             ..Panel::default()
         };
-        let svg = render(&[panel]);
+        let svg = plot_svg(&[panel]);
         assert_eq!(svg.matches("<polyline").count(), 2);
         assert!(svg.contains("a &lt; b"));
         assert!(!svg.contains("NaN"));
