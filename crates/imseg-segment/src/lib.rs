@@ -24,6 +24,7 @@ pub mod matching;
 pub mod metrics;
 
 pub mod band;
+pub mod band_study;
 pub mod embedding;
 pub mod expansion;
 pub mod maxflow;

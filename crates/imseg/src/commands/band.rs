@@ -4,29 +4,23 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use imseg_decimate::{DecimateConfig, decimate_levels_triangles};
+use imseg_halfedge::ManifoldMesh;
 use imseg_render::{StudyLevel, band_study_panels, plot_svg};
 use imseg_segment::band::band_on_mesh;
+use imseg_segment::band_study::{BandStudy, SolvedLevel};
 use imseg_segment::timing::Timings;
 use serde_json::json;
 
 use crate::cli::BandArgs;
 use crate::commands::options::{decimator, mass};
 use crate::commands::{file_name, pipeline_failure, print_json, print_text};
-use crate::failure::{CmdResult, Failure, input};
+use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::load;
 use crate::output::Guard;
 use crate::progress;
 
-/// One level of the study.
-struct Level {
-    name: String,
-    vertices: usize,
-    eigenvalues: Vec<f64>,
-    seconds: f64,
-    max_error_relative: Option<f64>,
-}
-
-/// Runs `imseg band`.
+/// Runs `imseg band`: check the options, decimate to every level, solve each level's band,
+/// then write the files and the report.
 pub fn run(args: &BandArgs) -> CmdResult {
     let guard = Guard::new(&[&args.mesh]);
     for p in [&args.csv, &args.plot].into_iter().flatten() {
@@ -35,12 +29,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
     if args.band == 0 {
         return Err(input("--band must be at least 1"));
     }
-    let mut targets = args.levels.clone();
-    targets.sort_unstable_by(|a, b| b.cmp(a));
-    targets.dedup();
-    if targets.is_empty() || targets.contains(&0) {
-        return Err(input("--levels must list positive vertex counts"));
-    }
+    let targets = level_targets(&args.levels)?;
     let loaded = load(&args.mesh, &args.clean)?;
     let n = loaded.mesh.n_vertices();
     if let Some(&t) = targets.iter().find(|&&t| t >= n) {
@@ -48,6 +37,35 @@ pub fn run(args: &BandArgs) -> CmdResult {
             "level {t} is not below the mesh's {n} vertices: every level must decimate"
         )));
     }
+    let study = solve_levels(args, &loaded.mesh, &targets)?;
+    write_files(args, &guard, &study)?;
+    guard.commit()?;
+    if args.json {
+        let mut report = serde_json::to_value(&study).runtime_err("cannot encode the report")?;
+        report["file"] = json!(args.mesh.display().to_string());
+        report["vertices"] = json!(n);
+        report["faces"] = json!(loaded.mesh.n_faces());
+        print_json(&report)
+    } else {
+        print_text(&human(args, n, &study))
+    }
+}
+
+/// The levels' vertex counts, largest first, each once.
+fn level_targets(levels: &[usize]) -> CmdResult<Vec<usize>> {
+    let mut targets = levels.to_vec();
+    targets.sort_unstable_by(|a, b| b.cmp(a));
+    targets.dedup();
+    if targets.is_empty() || targets.contains(&0) {
+        return Err(input("--levels must list positive vertex counts"));
+    }
+    Ok(targets)
+}
+
+/// Decimates to every level and solves each band (the mesh itself first with `--full`),
+/// showing progress between them.
+fn solve_levels(args: &BandArgs, mesh: &ManifoldMesh, targets: &[usize]) -> CmdResult<BandStudy> {
+    let n = mesh.n_vertices();
     let mut band_config = imseg_segment::BandConfig::default();
     band_config.n_eigen = args.band;
     band_config.mass = mass(args.mass);
@@ -57,196 +75,122 @@ pub fn run(args: &BandArgs) -> CmdResult {
     let t = Instant::now();
     let decimations = {
         let _stage = progress::stage(format!("decimating {n} vertices to {targets:?}"));
-        decimate_levels_triangles(
-            loaded.mesh.triangles(),
-            loaded.mesh.positions(),
-            &targets,
-            &dc,
-        )
-        .map_err(|e| {
-            Failure::Input(
-                anyhow::Error::new(e).context(format!("{}: decimation", args.mesh.display())),
-            )
-        })?
+        decimate_levels_triangles(mesh.triangles(), mesh.positions(), targets, &dc).map_err(
+            |e| {
+                Failure::Input(
+                    anyhow::Error::new(e).context(format!("{}: decimation", args.mesh.display())),
+                )
+            },
+        )?
     };
     let decimate_seconds = t.elapsed().as_secs_f64();
 
+    let solve = |positions: &[[f64; 3]], triangles: &[[u32; 3]]| {
+        let t = Instant::now();
+        band_on_mesh(positions, triangles, &band_config, &mut Timings::default())
+            .map(|pairs| (pairs.eigenvalues, t.elapsed().as_secs_f64()))
+            .map_err(|e| pipeline_failure(e, &args.mesh))
+    };
     let mut levels = Vec::new();
     if args.full {
         let _stage = progress::stage(format!("band at full resolution ({n} vertices)"));
-        let t = Instant::now();
-        let pairs = band_on_mesh(
-            loaded.mesh.positions(),
-            loaded.mesh.triangles(),
-            &band_config,
-            &mut Timings::default(),
-        )
-        .map_err(|e| pipeline_failure(e, &args.mesh))?;
-        levels.push(Level {
+        let (eigenvalues, seconds) = solve(mesh.positions(), mesh.triangles())?;
+        levels.push(SolvedLevel {
             name: format!("full {n}"),
             vertices: n,
-            eigenvalues: pairs.eigenvalues,
-            seconds: t.elapsed().as_secs_f64(),
+            eigenvalues,
+            seconds,
             max_error_relative: None,
         });
     }
     for d in &decimations {
         let nv = d.positions.len();
         let _stage = progress::stage(format!("band at {nv} vertices"));
-        let t = Instant::now();
-        let pairs = band_on_mesh(
-            &d.positions,
-            &d.triangles,
-            &band_config,
-            &mut Timings::default(),
-        )
-        .map_err(|e| pipeline_failure(e, &args.mesh))?;
-        levels.push(Level {
+        let (eigenvalues, seconds) = solve(&d.positions, &d.triangles)?;
+        levels.push(SolvedLevel {
             name: format!("{nv}"),
             vertices: nv,
-            eigenvalues: pairs.eigenvalues,
-            seconds: t.elapsed().as_secs_f64(),
+            eigenvalues,
+            seconds,
             max_error_relative: Some(d.report.max_error_relative),
         });
     }
     // The reference is the finest level: full resolution with --full, else the largest proxy.
-    let reference = levels[0].eigenvalues.clone();
-    let deviations: Vec<Vec<f64>> = levels
-        .iter()
-        .map(|l| relative_deviation(&l.eigenvalues, &reference))
-        .collect();
+    BandStudy::new(levels, decimate_seconds).ok_or_else(|| input("no level to study"))
+}
 
+/// `--csv` and `--plot`.
+fn write_files(args: &BandArgs, guard: &Guard, study: &BandStudy) -> CmdResult {
     if let Some(p) = &args.csv {
         let mut csv = String::from("level,vertices,index,eigenvalue,relative_deviation\n");
-        for (l, dev) in levels.iter().zip(&deviations) {
+        for l in &study.levels {
             for (i, v) in l.eigenvalues.iter().enumerate() {
-                let _ = writeln!(csv, "{},{},{i},{v:.12e},{:.6e}", l.name, l.vertices, dev[i]);
+                let _ = writeln!(
+                    csv,
+                    "{},{},{i},{v:.12e},{:.6e}",
+                    l.level, l.vertices, l.relative_deviation[i]
+                );
             }
         }
         guard.write(p, |w| w.write_all(csv.as_bytes()))?;
     }
     if let Some(p) = &args.plot {
-        let svg = plot(&levels, &deviations, &file_name(&args.mesh));
+        let svg = plot(study, &file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
-    }
-    guard.commit()?;
-    let report = json!({
-        "file": args.mesh.display().to_string(),
-        "vertices": n,
-        "faces": loaded.mesh.n_faces(),
-        "reference": levels[0].name,
-        "decimate_seconds": decimate_seconds,
-        "levels": levels.iter().zip(&deviations).map(|(l, dev)| json!({
-            "level": l.name,
-            "vertices": l.vertices,
-            "eigenvalues": l.eigenvalues,
-            "relative_deviation": dev,
-            "within_1pct": leading_within(dev, 0.01),
-            "within_2pct": leading_within(dev, 0.02),
-            "within_5pct": leading_within(dev, 0.05),
-            "max_error_relative": l.max_error_relative,
-            "band_seconds": l.seconds,
-        })).collect::<Vec<_>>(),
-    });
-    if args.json {
-        print_json(&report)?;
-    } else {
-        let mut out = String::new();
-        let _ = writeln!(
-            out,
-            "{}: {n} vertices; deviations relative to level '{}'",
-            args.mesh.display(),
-            levels[0].name
-        );
-        let _ = writeln!(
-            out,
-            "{:>10} {:>9} {:>9} {:>9} {:>9}",
-            "level", "≤1%", "≤2%", "≤5%", "band s"
-        );
-        for (l, dev) in levels.iter().zip(&deviations) {
-            let _ = writeln!(
-                out,
-                "{:>10} {:>9} {:>9} {:>9} {:>9.3}",
-                l.name,
-                leading_within(dev, 0.01),
-                leading_within(dev, 0.02),
-                leading_within(dev, 0.05),
-                l.seconds
-            );
-        }
-        let _ = writeln!(
-            out,
-            "(counts are leading nonzero eigenvalues, from index 1, within the tolerance)"
-        );
-        print_text(&out)?;
     }
     Ok(())
 }
 
-/// |λᵢ − λᵢ_ref| / λᵢ_ref per index; the zero eigenvalues (λ_ref ≈ 0) get the absolute
-/// deviation divided by the first nonzero reference eigenvalue, so they stay comparable.
-fn relative_deviation(values: &[f64], reference: &[f64]) -> Vec<f64> {
-    let top = reference.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
-    let scale = reference
-        .iter()
-        .copied()
-        .find(|&v| v > 1e-8 * top)
-        .unwrap_or(1.0);
-    values
-        .iter()
-        .zip(reference)
-        .map(|(&v, &r)| {
-            let denom = if r > 1e-8 * top { r } else { scale };
-            (v - r).abs() / denom
-        })
-        .collect()
-}
-
-/// How many leading eigenvalues from index 1 on stay within `tol`.
-fn leading_within(dev: &[f64], tol: f64) -> usize {
-    dev.iter().skip(1).take_while(|&&d| d <= tol).count()
+/// The report as text: one line per level with its counts within 1, 2 and 5 %.
+fn human(args: &BandArgs, n: usize, study: &BandStudy) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: {n} vertices; deviations relative to level '{}'",
+        args.mesh.display(),
+        study.reference
+    );
+    let _ = writeln!(
+        out,
+        "{:>10} {:>9} {:>9} {:>9} {:>9}",
+        "level", "≤1%", "≤2%", "≤5%", "band s"
+    );
+    for l in &study.levels {
+        let _ = writeln!(
+            out,
+            "{:>10} {:>9} {:>9} {:>9} {:>9.3}",
+            l.level, l.within_1pct, l.within_2pct, l.within_5pct, l.band_seconds
+        );
+    }
+    let _ = writeln!(
+        out,
+        "(counts are leading nonzero eigenvalues, from index 1, within the tolerance)"
+    );
+    out
 }
 
 /// The bands of all levels and their deviations from the first (the paper's Figure 3).
-fn plot(levels: &[Level], deviations: &[Vec<f64>], title: &str) -> String {
-    let labels: Vec<String> = levels
+fn plot(study: &BandStudy, title: &str) -> String {
+    let labels: Vec<String> = study
+        .levels
         .iter()
         .map(|l| {
-            if l.name.starts_with("full") {
-                l.name.clone()
+            if l.level.starts_with("full") {
+                l.level.clone()
             } else {
-                format!("{} v", l.name)
+                format!("{} v", l.level)
             }
         })
         .collect();
-    let study: Vec<StudyLevel<'_>> = levels
+    let levels: Vec<StudyLevel<'_>> = study
+        .levels
         .iter()
         .zip(&labels)
-        .zip(deviations)
-        .map(|((l, label), dev)| StudyLevel {
+        .map(|(l, label)| StudyLevel {
             label,
             eigenvalues: &l.eigenvalues,
-            deviations: dev,
+            deviations: &l.relative_deviation,
         })
         .collect();
-    plot_svg(&band_study_panels(title, &levels[0].name, &study))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn deviation_counts_leading_indices_only() {
-        let reference = [0.0, 1.0, 2.0, 3.0, 4.0];
-        let values = [1e-12, 1.005, 2.03, 3.0, 4.5];
-        let dev = relative_deviation(&values, &reference);
-        assert!(dev[0] < 1e-11);
-        assert_eq!(leading_within(&dev, 0.01), 1);
-        // Index 2 deviates by 1.5 %: it stops the 1 % count, and from 2 % on the run goes to
-        // index 3; index 4 (12.5 %) ends every run below 20 %.
-        assert_eq!(leading_within(&dev, 0.02), 3);
-        assert_eq!(leading_within(&dev, 0.05), 3);
-        assert_eq!(leading_within(&dev, 0.2), 4);
-    }
+    plot_svg(&band_study_panels(title, &study.reference, &levels))
 }
