@@ -4,8 +4,9 @@
 //! thousand vertices.
 
 use crate::linalg::{nn, sym_eig};
+use crate::mass::MassOp;
 use crate::residual::finalize;
-use crate::sparse::{Csr, Mass, MassOp};
+use crate::sparse::{Csr, Mass, MassMatrix};
 use crate::{EigenError, Eigenpairs, SolveStats};
 use faer::Mat;
 use sprs::CsMatView;
@@ -30,18 +31,18 @@ pub(crate) fn dense_pairs(
     let n = l.n;
     // M^{-1/2}: diagonal for a lumped mass, through M's own eigendecomposition otherwise.
     let mut w = Mat::<f64>::zeros(n, n);
-    match m {
-        MassOp::Identity(_) => {
+    match &m.matrix {
+        MassMatrix::Identity(_) => {
             for i in 0..n {
                 w[(i, i)] = 1.0;
             }
         }
-        MassOp::Diagonal(d) => {
+        MassMatrix::Diagonal(d) => {
             for i in 0..n {
                 w[(i, i)] = 1.0 / d[i].sqrt();
             }
         }
-        MassOp::Sparse(c, _) => {
+        MassMatrix::Sparse(c) => {
             let mut md = Mat::<f64>::zeros(n, n);
             for r in 0..n {
                 let (cols, vals) = c.row(r);

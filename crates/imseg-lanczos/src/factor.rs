@@ -7,7 +7,7 @@
 //! (`faer::sparse::linalg::cholesky`); this file only adapts the caller's CSR arrays (a symmetric
 //! CSR matrix *is* its CSC form, so faer reads them without a copy) and names the errors.
 
-use crate::sparse::{Csr, Mass, MassOp};
+use crate::sparse::{Csr, Mass, MassMatrix};
 use crate::tree_solve::TreeSolve;
 use crate::{Block, EigenError};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -352,6 +352,19 @@ impl Factorization {
         }
     }
 
+    /// The Cholesky factorization of a validated sparse mass, which is what proves it positive
+    /// definite; a failure says it is the mass that is not.
+    pub(crate) fn of_mass(m: &Csr<'_>) -> Result<Factorization, EigenError> {
+        let symbolic = Symbolic::analyze_csr(m, FillOrdering::Auto)?;
+        Factorization::llt_csr(&symbolic, m).map_err(|e| match e {
+            EigenError::Factorization { pivot, reason } => EigenError::Factorization {
+                pivot,
+                reason: format!("the sparse mass is not positive definite ({reason})"),
+            },
+            other => other,
+        })
+    }
+
     /// The factorization of `L − σM` in one call: [`shifted`], [`Symbolic::analyze`] and
     /// [`Factorization::new_with_fallback`], with `L` and the mass validated once. The shifted
     /// matrix is symmetric by construction, so checking it again in the analysis and in the
@@ -367,7 +380,7 @@ impl Factorization {
         sigma: f64,
     ) -> Result<Factorization, EigenError> {
         let l = Csr::new(l.view(), "L")?;
-        let m = MassOp::new(mass, l.n)?;
+        let m = definite_mass(mass, l.n)?;
         Factorization::of_shifted_csr(&l, &m, sigma, true)
     }
 
@@ -375,7 +388,7 @@ impl Factorization {
     /// `fallback` and the shifted matrix is not positive definite.
     pub(crate) fn of_shifted_csr(
         l: &Csr<'_>,
-        m: &MassOp<'_>,
+        m: &MassMatrix<'_>,
         sigma: f64,
         fallback: bool,
     ) -> Result<Factorization, EigenError> {
@@ -506,12 +519,23 @@ pub fn shifted(
     sigma: f64,
 ) -> Result<CsMat<f64>, EigenError> {
     let l = Csr::new(l.view(), "L")?;
-    let m = MassOp::new(mass, l.n)?;
+    let m = definite_mass(mass, l.n)?;
     Ok(shifted_csr(&l, &m, sigma))
 }
 
+/// The validated mass for [`shifted`] and [`Factorization::of_shifted`], a sparse one checked
+/// positive definite as the solvers check it: by its Cholesky factorization, whose factor is not
+/// needed here (only the solvers' `M⁻¹`-norm uses it), so it is dropped.
+fn definite_mass<'a>(mass: &Mass<'a>, n: usize) -> Result<MassMatrix<'a>, EigenError> {
+    let m = MassMatrix::new(mass, n)?;
+    if let MassMatrix::Sparse(c) = &m {
+        Factorization::of_mass(c)?;
+    }
+    Ok(m)
+}
+
 /// [`shifted`] of a validated `L` and mass.
-fn shifted_csr(l: &Csr<'_>, m: &MassOp<'_>, sigma: f64) -> CsMat<f64> {
+fn shifted_csr(l: &Csr<'_>, m: &MassMatrix<'_>, sigma: f64) -> CsMat<f64> {
     let n = l.n;
     let mut indptr = Vec::with_capacity(n + 1);
     let mut indices = Vec::with_capacity(l.indices.len() + n);
@@ -520,16 +544,16 @@ fn shifted_csr(l: &Csr<'_>, m: &MassOp<'_>, sigma: f64) -> CsMat<f64> {
     for r in 0..n {
         let (lc, lv) = l.row(r);
         let (mc, mv, scale): (&[usize], &[f64], f64) = match m {
-            MassOp::Identity(_) | MassOp::Diagonal(_) => (&[], &[], 0.0),
-            MassOp::Sparse(c, _) => {
+            MassMatrix::Identity(_) | MassMatrix::Diagonal(_) => (&[], &[], 0.0),
+            MassMatrix::Sparse(c) => {
                 let (c, v) = c.row(r);
                 (c, v, 1.0)
             }
         };
         let diag_m = match m {
-            MassOp::Identity(_) => 1.0,
-            MassOp::Diagonal(d) => d[r],
-            MassOp::Sparse(..) => 0.0,
+            MassMatrix::Identity(_) => 1.0,
+            MassMatrix::Diagonal(d) => d[r],
+            MassMatrix::Sparse(_) => 0.0,
         };
         // Merge the two sorted rows plus the diagonal position.
         let (mut i, mut j) = (0, 0);
@@ -626,6 +650,26 @@ mod tests {
         assert!(matches!(
             Factorization::of_shifted(path(4).view(), &Mass::Identity, f64::NAN),
             Err(EigenError::InvalidInput(_))
+        ));
+    }
+
+    #[test]
+    fn an_indefinite_sparse_mass_is_refused_by_shifted_and_the_solvers() {
+        // The path Laplacian is singular, so as a mass it is not positive definite; `shifted`
+        // and the solvers must say so, whichever module holds the check.
+        let l = path(5);
+        let not_definite = path(5);
+        let mass = Mass::Sparse(not_definite.view());
+        let is_mass_error = |r: Result<(), EigenError>| {
+            matches!(r, Err(EigenError::Factorization { ref reason, .. })
+                if reason.starts_with("the sparse mass is not positive definite"))
+        };
+        assert!(is_mass_error(shifted(l.view(), &mass, -0.1).map(drop)));
+        assert!(is_mass_error(
+            Factorization::of_shifted(l.view(), &mass, -0.1).map(drop)
+        ));
+        assert!(is_mass_error(
+            crate::lanczos(l.view(), &mass, 2, &crate::LanczosConfig::default()).map(drop)
         ));
     }
 

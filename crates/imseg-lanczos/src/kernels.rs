@@ -8,7 +8,8 @@
 //! what keeps an iteration on a million vertices out of the page-fault handler (a fresh
 //! 100 MB buffer per step costs more in zeroing and faults than the arithmetic done in it).
 
-use crate::sparse::{Csr, MassOp};
+use crate::mass::MassOp;
+use crate::sparse::{Csr, MassMatrix};
 use faer::linalg::matmul::matmul;
 use faer::prelude::{Reborrow, ReborrowMut};
 use faer::{Accum, Mat, MatMut, MatRef, Par};
@@ -111,9 +112,9 @@ pub(crate) fn gram(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
 pub(crate) fn m_gram(m: &MassOp<'_>, a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     let n = a.nrows();
     let q = b.ncols();
-    match m {
-        MassOp::Identity(_) => gram(a, b),
-        MassOp::Diagonal(d) => chunk_sum(n, a.ncols(), q, |r0, len| {
+    match &m.matrix {
+        MassMatrix::Identity(_) => gram(a, b),
+        MassMatrix::Diagonal(d) => chunk_sum(n, a.ncols(), q, |r0, len| {
             with_scratch(&WEIGHTED, len * q, |buf| {
                 for (j, out) in buf.chunks_exact_mut(len).enumerate() {
                     let src = &col(b, j)[r0..r0 + len];
@@ -124,7 +125,7 @@ pub(crate) fn m_gram(m: &MassOp<'_>, a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> 
                 chunk_gram(a, r0, MatRef::from_column_major_slice(buf, len, q))
             })
         }),
-        MassOp::Sparse(..) => {
+        MassMatrix::Sparse(_) => {
             let mut mb = Mat::<f64>::zeros(n, q);
             apply_m(m, b, mb.as_mut());
             gram(a, mb.as_ref())
@@ -168,9 +169,9 @@ pub(crate) fn apply_csr(a: &Csr<'_>, x: MatRef<'_, f64>, out: MatMut<'_, f64>) {
 
 /// `out = M·X`.
 pub(crate) fn apply_m(m: &MassOp<'_>, x: MatRef<'_, f64>, out: MatMut<'_, f64>) {
-    match m {
-        MassOp::Sparse(c, _) => apply_csr(c, x, out),
-        MassOp::Identity(_) | MassOp::Diagonal(_) => {
+    match &m.matrix {
+        MassMatrix::Sparse(c) => apply_csr(c, x, out),
+        MassMatrix::Identity(_) | MassMatrix::Diagonal(_) => {
             let d = m.diagonal();
             out.par_row_chunks_mut(CHUNK)
                 .enumerate()
@@ -239,7 +240,7 @@ pub(crate) fn copy(dst: MatMut<'_, f64>, src: MatRef<'_, f64>) {
 pub(crate) fn m_norms(m: &MassOp<'_>, x: MatRef<'_, f64>) -> Vec<f64> {
     let n = x.nrows();
     let q = x.ncols();
-    if let MassOp::Sparse(..) = m {
+    if let MassMatrix::Sparse(_) = &m.matrix {
         let g = m_gram(m, x, x);
         return (0..q).map(|j| g[(j, j)].max(0.0).sqrt()).collect();
     }
@@ -304,8 +305,8 @@ pub(crate) fn residual_norms(
             f64::INFINITY
         }
     };
-    match m {
-        MassOp::Identity(_) | MassOp::Diagonal(_) => {
+    match &m.matrix {
+        MassMatrix::Identity(_) | MassMatrix::Diagonal(_) => {
             let d = m.diagonal();
             // Per chunk: Σ r²/m (row 0) and Σ m x² (row 1) for every column.
             let ones = [1.0; CHUNK];
@@ -328,7 +329,7 @@ pub(crate) fn residual_norms(
                 .map(|j| finish(tot[(0, j)], tot[(1, j)], theta[j]))
                 .collect()
         }
-        MassOp::Sparse(..) => {
+        MassMatrix::Sparse(_) => {
             let mut mx = Mat::<f64>::zeros(n, q);
             apply_m(m, x, mx.as_mut());
             (0..q)
@@ -354,6 +355,7 @@ pub(crate) fn residual_norms(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sparse::Mass;
 
     fn test_mat(n: usize, q: usize, seed: usize) -> Mat<f64> {
         Mat::from_fn(n, q, |i, j| {
@@ -374,7 +376,11 @@ mod tests {
             }
         }
         let d: Vec<f64> = (0..n).map(|i| 1.0 + (i % 5) as f64).collect();
-        let gm = m_gram(&MassOp::Diagonal(&d), a.as_ref(), b.as_ref());
+        let gm = m_gram(
+            &MassOp::new(&Mass::Diagonal(&d), n).unwrap(),
+            a.as_ref(),
+            b.as_ref(),
+        );
         let db = Mat::from_fn(n, 3, |i, j| d[i] * b[(i, j)]);
         let reference = a.transpose() * &db;
         for i in 0..5 {
@@ -393,8 +399,8 @@ mod tests {
         let theta = [0.5, -2.0, 30.0];
         let d: Vec<f64> = (0..n).map(|i| 0.25 + (i % 7) as f64).collect();
         for (m, w) in [
-            (MassOp::Diagonal(&d), d.clone()),
-            (MassOp::Identity(n), vec![1.0; n]),
+            (MassOp::new(&Mass::Diagonal(&d), n).unwrap(), d.clone()),
+            (MassOp::new(&Mass::Identity, n).unwrap(), vec![1.0; n]),
         ] {
             let got = residual_norms(&m, x.as_ref(), lx.as_ref(), &theta);
             for (j, &t) in theta.iter().enumerate() {

@@ -25,8 +25,9 @@ use crate::factor::Factorization;
 use crate::linalg::{
     col_m_norms, mass_mul, nn, orth_against, orthonormalize_block, random_vec, sym_eig,
 };
+use crate::mass::MassOp;
 use crate::residual::{count_accepted, finalize, rounding_floor};
-use crate::sparse::{Csr, Mass, MassOp};
+use crate::sparse::{Csr, Mass};
 use crate::{EigenError, Eigenpairs, SolveStats};
 use faer::{Mat, MatRef};
 use rand::SeedableRng;
@@ -112,7 +113,7 @@ pub fn lanczos(
         return dense_fallback(&lc, &m, nev, config);
     }
     let (fact, sigma) = match config.shift {
-        Shift::Value(s) => (Factorization::of_shifted_csr(&lc, &m, s, true)?, s),
+        Shift::Value(s) => (Factorization::of_shifted_csr(&lc, &m.matrix, s, true)?, s),
         Shift::Auto => {
             let tr_l = lc.trace();
             let tr_m = m.trace();
@@ -122,7 +123,7 @@ pub fn lanczos(
             }
             let mut attempt = 0;
             loop {
-                match Factorization::of_shifted_csr(&lc, &m, s, false) {
+                match Factorization::of_shifted_csr(&lc, &m.matrix, s, false) {
                     Ok(f) => break (f, s),
                     Err(e @ EigenError::Factorization { .. }) if attempt >= 6 => return Err(e),
                     Err(EigenError::Factorization { .. }) => {

@@ -41,6 +41,12 @@
 //! ```
 #![warn(missing_docs)]
 
+// Modules depend one way, bottom to top: `sparse` (validated CSR and mass entries) ← `factor`
+// (Cholesky / LDLᵀ of a validated matrix, `L − σM`; with `ordering`, `separator`, `tree_solve`
+// below it) ← `mass` (the solvers' mass operator: the entries plus, for a sparse mass, its factor
+// for `M⁻¹`) ← `kernels`, `linalg` ← `residual` ← `dense` ← `lanczos` ← `subspace`. The mass
+// operator sits above the factorization rather than inside `sparse` because only it needs `M⁻¹`;
+// `factor` builds `L − σM` from the entries alone.
 mod block;
 pub mod dense;
 mod error;
@@ -48,6 +54,7 @@ pub mod factor;
 mod kernels;
 mod lanczos;
 mod linalg;
+mod mass;
 mod ordering;
 mod residual;
 mod separator;

@@ -6,7 +6,8 @@
 //! Reference: L. Giraud, J. Langou, M. Rozložník, "The loss of orthogonality in the Gram–Schmidt
 //! process", Comput. Math. Appl. 50 (2005) — two passes of classical Gram–Schmidt are enough.
 
-use crate::sparse::MassOp;
+use crate::mass::MassOp;
+use crate::sparse::MassMatrix;
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_scratch};
@@ -163,10 +164,10 @@ fn m_norm(mass: &MassOp<'_>, x: MatRef<'_, f64>) -> f64 {
         .try_as_col_major()
         .expect("contiguous column")
         .as_slice();
-    let q = match mass {
-        MassOp::Identity(_) => xs.iter().map(|a| a * a).sum::<f64>(),
-        MassOp::Diagonal(d) => xs.iter().zip(d.iter()).map(|(a, m)| a * a * m).sum::<f64>(),
-        MassOp::Sparse(..) => {
+    let q = match &mass.matrix {
+        MassMatrix::Identity(_) => xs.iter().map(|a| a * a).sum::<f64>(),
+        MassMatrix::Diagonal(d) => xs.iter().zip(d.iter()).map(|(a, m)| a * a * m).sum::<f64>(),
+        MassMatrix::Sparse(_) => {
             let mut mx = vec![0.0; xs.len()];
             mass.mul_vec(xs, &mut mx);
             xs.iter().zip(&mx).map(|(a, b)| a * b).sum::<f64>()

@@ -2,7 +2,8 @@
 
 use crate::kernels::{apply_csr, copy, gram, residual_norms, rotate_in_place};
 use crate::linalg::{mass_mul, tn};
-use crate::sparse::{Csr, Mass, MassOp};
+use crate::mass::MassOp;
+use crate::sparse::{Csr, Mass, MassMatrix};
 use crate::{Block, EigenError};
 use faer::{Mat, MatRef};
 use rayon::prelude::*;
@@ -122,10 +123,10 @@ pub(crate) fn normalize_signs(block: &mut Block) {
 /// smaller absolute residual; `g` grows like #V for mesh Laplacians (`M_ii ~ h²`).
 pub(crate) fn rounding_floor(l: &Csr<'_>, m: &MassOp<'_>) -> f64 {
     let diag = |i: usize| -> f64 {
-        match m {
-            MassOp::Identity(_) => 1.0,
-            MassOp::Diagonal(d) => d[i],
-            MassOp::Sparse(c, _) => c.diag(i),
+        match &m.matrix {
+            MassMatrix::Identity(_) => 1.0,
+            MassMatrix::Diagonal(d) => d[i],
+            MassMatrix::Sparse(c) => c.diag(i),
         }
     };
     let mut g = 0.0f64;

@@ -1,10 +1,11 @@
-//! Validated views of the caller's CSR matrices, sparse products and the mass matrix.
+//! Validated views of the caller's CSR matrices and mass, and their sparse products: the bottom
+//! of the crate's module graph, which `factor` and the mass operator (`mass`) build on.
 //!
 //! Inputs are `sprs` CSR matrices with sorted column indices and *full* symmetric storage (both
 //! triangles), `usize` indices — the layout `imseg-laplacian` produces. A symmetric matrix in CSR
 //! is the same arrays as its CSC form, which is what lets faer read them without copying.
 
-use crate::{Block, EigenError};
+use crate::EigenError;
 use rayon::prelude::*;
 use sprs::CsMatView;
 use std::borrow::Cow;
@@ -176,26 +177,29 @@ impl<'a> Csr<'a> {
     }
 }
 
-/// A validated mass matrix with what the solvers need: products and the `M⁻¹`-norm.
+/// A validated mass matrix: the entries of `M` checked once (the length and the positive finite
+/// entries of a lumped mass; the CSR checks and the size of a sparse one) and its products. Whether
+/// a sparse mass is positive definite takes a factorization, so that is checked above this module
+/// (by `mass::MassOp::new`, and by `factor`'s `shifted`).
 #[derive(Debug)]
-pub(crate) enum MassOp<'a> {
+pub(crate) enum MassMatrix<'a> {
     Identity(usize),
     Diagonal(&'a [f64]),
-    Sparse(Csr<'a>, Box<crate::factor::Factorization>),
+    Sparse(Csr<'a>),
 }
 
-impl<'a> MassOp<'a> {
+impl<'a> MassMatrix<'a> {
     /// The diagonal of a diagonal mass; `None` for the identity and for a sparse mass.
     pub(crate) fn diagonal(&self) -> Option<&'a [f64]> {
         match self {
-            MassOp::Diagonal(d) => Some(d),
-            MassOp::Identity(_) | MassOp::Sparse(..) => None,
+            MassMatrix::Diagonal(d) => Some(d),
+            MassMatrix::Identity(_) | MassMatrix::Sparse(_) => None,
         }
     }
 
-    pub fn new(mass: &Mass<'a>, n: usize) -> Result<MassOp<'a>, EigenError> {
+    pub fn new(mass: &Mass<'a>, n: usize) -> Result<MassMatrix<'a>, EigenError> {
         match mass {
-            Mass::Identity => Ok(MassOp::Identity(n)),
+            Mass::Identity => Ok(MassMatrix::Identity(n)),
             Mass::Diagonal(d) => {
                 if d.len() != n {
                     return Err(EigenError::DimensionMismatch {
@@ -213,7 +217,7 @@ impl<'a> MassOp<'a> {
                         d[i]
                     )));
                 }
-                Ok(MassOp::Diagonal(d))
+                Ok(MassMatrix::Diagonal(d))
             }
             Mass::Sparse(m) => {
                 let csr = Csr::new(*m, "sparse mass")?;
@@ -224,61 +228,29 @@ impl<'a> MassOp<'a> {
                         found: csr.n,
                     });
                 }
-                let sym = crate::factor::Symbolic::analyze(m.view())?;
-                let fac =
-                    crate::factor::Factorization::new(&sym, m.view()).map_err(|e| match e {
-                        EigenError::Factorization { pivot, reason } => EigenError::Factorization {
-                            pivot,
-                            reason: format!("the sparse mass is not positive definite ({reason})"),
-                        },
-                        other => other,
-                    })?;
-                Ok(MassOp::Sparse(csr, Box::new(fac)))
+                Ok(MassMatrix::Sparse(csr))
             }
         }
     }
 
     pub fn trace(&self) -> f64 {
         match self {
-            MassOp::Identity(n) => *n as f64,
-            MassOp::Diagonal(d) => d.iter().sum(),
-            MassOp::Sparse(c, _) => c.trace(),
+            MassMatrix::Identity(n) => *n as f64,
+            MassMatrix::Diagonal(d) => d.iter().sum(),
+            MassMatrix::Sparse(c) => c.trace(),
         }
     }
 
     /// `y = M x`.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         match self {
-            MassOp::Identity(_) => y.copy_from_slice(x),
-            MassOp::Diagonal(d) => {
+            MassMatrix::Identity(_) => y.copy_from_slice(x),
+            MassMatrix::Diagonal(d) => {
                 for ((yi, xi), di) in y.iter_mut().zip(x).zip(d.iter()) {
                     *yi = di * xi;
                 }
             }
-            MassOp::Sparse(c, _) => c.mul_vec(x, y),
-        }
-    }
-
-    /// `‖r‖_{M⁻¹} = sqrt(rᵀ M⁻¹ r)`.
-    pub fn inv_norm(&self, r: &[f64]) -> f64 {
-        match self {
-            MassOp::Identity(_) => r.iter().map(|v| v * v).sum::<f64>().sqrt(),
-            MassOp::Diagonal(d) => r
-                .iter()
-                .zip(d.iter())
-                .map(|(v, m)| v * v / m)
-                .sum::<f64>()
-                .sqrt(),
-            MassOp::Sparse(_, f) => {
-                let mut b = Block::from_col_major(r.len(), 1, r.to_vec()).expect("length is n");
-                f.solve_in_place(&mut b);
-                r.iter()
-                    .zip(b.col(0))
-                    .map(|(a, b)| a * b)
-                    .sum::<f64>()
-                    .max(0.0)
-                    .sqrt()
-            }
+            MassMatrix::Sparse(c) => c.mul_vec(x, y),
         }
     }
 }

@@ -31,8 +31,9 @@ use crate::kernels::{
     apply_csr, apply_m, copy, gram, m_gram, m_norms, residual_norms, rotate_in_place, sub_mul,
 };
 use crate::linalg::{col_m_norms, orth_against, orthonormalize_block, random_vec, sym_eig};
+use crate::mass::MassOp;
 use crate::residual::{check_block, count_accepted, normalize_signs, rounding_floor};
-use crate::sparse::{Csr, Mass, MassOp};
+use crate::sparse::{Csr, Mass};
 use crate::{Block, EigenError, Eigenpairs, SolveStats};
 use faer::prelude::{Reborrow, ReborrowMut};
 use faer::{Mat, MatMut, MatRef};
