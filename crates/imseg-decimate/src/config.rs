@@ -21,7 +21,26 @@ pub enum Decimator {
     Qem,
     /// `meshopt::simplify` (meshoptimizer's edge collapse to existing vertices, f32
     /// positions). Only `target` is honoured; the other thresholds are meshoptimizer's own.
+    /// Needs the crate's `meshopt` feature (on by default): without it the variant still
+    /// exists, and decimating with it fails with [`crate::DecimateError::MeshoptUnavailable`].
     Meshopt,
+}
+
+impl Decimator {
+    /// Whether this build can run the decimator: [`Decimator::Qem`] always,
+    /// [`Decimator::Meshopt`] only with the `meshopt` feature.
+    ///
+    /// # Errors
+    /// [`crate::DecimateError::MeshoptUnavailable`] for [`Decimator::Meshopt`] in a build
+    /// without the `meshopt` feature.
+    pub fn check_available(self) -> Result<(), crate::DecimateError> {
+        match self {
+            Decimator::Meshopt if !cfg!(feature = "meshopt") => {
+                Err(crate::DecimateError::MeshoptUnavailable)
+            }
+            Decimator::Qem | Decimator::Meshopt => Ok(()),
+        }
+    }
 }
 
 /// Options of [`crate::decimate`] and [`crate::decimate_levels`].
@@ -92,8 +111,10 @@ impl DecimateConfig {
         }
     }
 
-    /// Checks the parameter ranges documented on the fields.
+    /// Checks the parameter ranges documented on the fields, and that this build has the
+    /// decimator.
     pub(crate) fn validate(&self) -> Result<(), crate::DecimateError> {
+        self.decimator.check_available()?;
         let bad = |what: String| Err(crate::DecimateError::InvalidInput(what));
         if !(self.boundary_weight.is_finite() && self.boundary_weight >= 0.0) {
             return bad(format!(

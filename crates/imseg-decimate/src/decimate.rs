@@ -3,13 +3,15 @@
 use imseg_halfedge::HalfedgeMesh;
 use sprs::CsMat;
 
+use crate::DecimateError;
 use crate::collapse::{Collapser, Counters, Snapshot};
 use crate::config::{DecimateConfig, Decimator, Target};
 use crate::geometry::{bounding_box, dist2};
+#[cfg(feature = "meshopt")]
+use crate::meshopt_backend;
 use crate::partition::{FirstPhase, first_phase};
 use crate::prolongation::prolongation_with_stats;
 use crate::topology::{Topology, validate};
-use crate::{DecimateError, meshopt_backend};
 
 /// What a decimation reached. Counts are of the coarse mesh; rejection counters count
 /// rejection events (an edge rejected, re-ranked and rejected again counts twice).
@@ -337,6 +339,7 @@ fn finish(
     }
 }
 
+#[cfg(feature = "meshopt")]
 fn run_meshopt(
     triangles: &[[u32; 3]],
     positions: &[[f64; 3]],
@@ -377,4 +380,18 @@ fn run_meshopt(
         diag,
         Decimator::Meshopt,
     ))
+}
+
+/// Without the `meshopt` feature there is no backend to run; `DecimateConfig::validate` has
+/// already refused it, so this only keeps the decimator's `match` whole.
+#[cfg(not(feature = "meshopt"))]
+fn run_meshopt(
+    _triangles: &[[u32; 3]],
+    _positions: &[[f64; 3]],
+    _topo: &Topology,
+    _target_vertices: usize,
+    _max_error: f64,
+    _diag: f64,
+) -> Result<Decimation, DecimateError> {
+    Err(DecimateError::MeshoptUnavailable)
 }

@@ -70,6 +70,12 @@ pub enum DecimateError {
         /// The validation error of the coarse mesh, in coarse numbering.
         detail: String,
     },
+    /// [`crate::Decimator::Meshopt`] was asked for, but the crate was built without its
+    /// `meshopt` feature (which compiles the C++ meshoptimizer).
+    #[error(
+        "the meshopt decimator is not available: imseg was built without the `meshopt` feature"
+    )]
+    MeshoptUnavailable,
     /// Any other inconsistent argument (lengths, parameter ranges, target order).
     #[error("invalid input: {0}")]
     InvalidInput(String),

@@ -7,7 +7,9 @@
 //! 3×3 solve with endpoint/midpoint fallbacks, a lazily invalidated priority queue, the link
 //! condition (so genus, components and boundary loops are kept), and rejection of collapses
 //! that flip normals or create poor triangles. [`decimate_levels_triangles`] stops one collapse
-//! sequence at several vertex counts ([`decimate_levels`]). [`Decimator::Meshopt`] runs `meshopt::simplify` instead.
+//! sequence at several vertex counts ([`decimate_levels`]). [`Decimator::Meshopt`] runs `meshopt::simplify` instead
+//! when the crate is built with its `meshopt` feature (on by default; it compiles meshoptimizer,
+//! a C++ library); without it, asking for that backend is [`DecimateError::MeshoptUnavailable`].
 //!
 //! Every result carries the prolongation `P` (#V_fine by #V_coarse, ≤ 3 non-negative entries
 //! per row summing to 1): the barycentric coordinates of each fine vertex's closest point on
@@ -46,6 +48,7 @@ mod distance;
 mod error;
 mod geometry;
 mod heap;
+#[cfg(feature = "meshopt")]
 mod meshopt_backend;
 mod partition;
 mod prolongation;

@@ -1,5 +1,6 @@
 //! Integration tests of `imseg-decimate`: prolongation identities, topology preservation,
-//! targets that cannot be met, determinism, levels, the meshopt backend and PSB meshes.
+//! targets that cannot be met, determinism, levels, the meshopt backend (with the `meshopt`
+//! feature; without it, the error that replaces it) and PSB meshes.
 
 use std::path::Path;
 
@@ -318,6 +319,7 @@ fn error_target_bounds_the_reported_error() {
     assert!(tight.report.n_vertices < fine.positions.len());
 }
 
+#[cfg(feature = "meshopt")]
 #[test]
 fn meshopt_backend_keeps_a_subset_of_the_vertices() {
     let fine = generators::icosphere(4);
@@ -345,6 +347,7 @@ fn meshopt_backend_keeps_a_subset_of_the_vertices() {
     assert!(d.report.max_error_relative > 0.0 && d.report.max_error_relative < 0.01);
 }
 
+#[cfg(feature = "meshopt")]
 #[test]
 fn meshopt_backend_locks_a_grid_border() {
     let fine = generators::grid(20, 20, 1.0, 1.0, 0.2, 5);
@@ -360,6 +363,44 @@ fn meshopt_backend_locks_a_grid_border() {
     for (got, &p) in lifted.iter().zip(&fine.positions) {
         assert!((got - f(p)).abs() < 1e-9);
     }
+}
+
+#[test]
+fn meshopt_is_available_exactly_with_the_feature() {
+    assert_eq!(Decimator::Qem.check_available(), Ok(()));
+    let expected = if cfg!(feature = "meshopt") {
+        Ok(())
+    } else {
+        Err(DecimateError::MeshoptUnavailable)
+    };
+    assert_eq!(Decimator::Meshopt.check_available(), expected);
+}
+
+/// Without the `meshopt` feature, asking for that backend is an error (named in its message),
+/// before the mesh is looked at, from every entry point; QEM still works.
+#[cfg(not(feature = "meshopt"))]
+#[test]
+fn meshopt_without_the_feature_is_an_error_not_a_panic() {
+    let fine = generators::icosphere(2);
+    let mut config = vertices(50);
+    config.decimator = Decimator::Meshopt;
+    let err = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap_err();
+    assert_eq!(err, DecimateError::MeshoptUnavailable);
+    assert!(
+        err.to_string()
+            .contains("built without the `meshopt` feature"),
+        "{err}"
+    );
+    assert_eq!(
+        decimate_triangles(&[], &[], &config).unwrap_err(),
+        DecimateError::MeshoptUnavailable
+    );
+    assert_eq!(
+        decimate_levels(&mesh_of(&fine), &fine.positions, &[80, 40], &config).unwrap_err(),
+        DecimateError::MeshoptUnavailable
+    );
+    config.decimator = Decimator::Qem;
+    assert!(decimate(&mesh_of(&fine), &fine.positions, &config).is_ok());
 }
 
 #[test]

@@ -116,12 +116,16 @@ impl Band {
 ///
 /// # Errors
 /// [`PipelineError`] naming the stage: decimation, Laplacian assembly (degenerate input) or
-/// the eigen-solve.
+/// the eigen-solve. A decimator this build lacks (`Decimator::Meshopt` without the `meshopt`
+/// feature) is [`PipelineError::Decimate`] whatever the mesh size.
 pub fn compute_band(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
     config: &BandConfig,
 ) -> Result<Band, PipelineError> {
+    // Checked up front, so that the answer does not depend on whether this mesh is large
+    // enough to be decimated.
+    config.decimator.check_available()?;
     // Far from unit size, solve at unit size and scale back (see `scale`).
     let s = crate::scale::solve_scale(positions);
     if s != 1.0 {
@@ -266,6 +270,32 @@ fn solve_band(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_unavailable_decimator_is_an_input_error_whatever_the_mesh_size() {
+        // 162 vertices, below the proxy threshold: nothing is decimated, yet the decimator a
+        // build without the `meshopt` feature lacks is refused.
+        let soup = imseg_halfedge::generators::icosphere(2);
+        let config = BandConfig {
+            n_eigen: 10,
+            decimator: Decimator::Meshopt,
+            ..BandConfig::default()
+        };
+        assert!(!config.uses_proxy(soup.n_vertices()));
+        let result = compute_band(&soup.positions, &soup.triangles, &config);
+        if cfg!(feature = "meshopt") {
+            assert!(result.is_ok());
+        } else {
+            match result {
+                Err(
+                    e @ PipelineError::Decimate(imseg_decimate::DecimateError::MeshoptUnavailable),
+                ) => {
+                    assert!(e.is_input_error());
+                }
+                other => panic!("expected MeshoptUnavailable, got {other:?}"),
+            }
+        }
+    }
 
     #[test]
     fn proxy_band_at_its_looser_tolerance_keeps_the_eigenvalues() {

@@ -299,7 +299,8 @@ pub enum OperatorArg {
 pub enum DecimatorArg {
     /// Our Garland–Heckbert quadric edge collapse with the link condition and quality checks.
     Qem,
-    /// meshoptimizer's simplifier; the prolongation is built by the same projection.
+    /// meshoptimizer's simplifier; the prolongation is built by the same projection (needs the
+    /// `meshopt` cargo feature, on by default).
     Meshopt,
 }
 

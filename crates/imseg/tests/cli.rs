@@ -157,6 +157,32 @@ fn a_proxy_too_small_for_the_band_is_refused() {
     assert!(err.contains("--proxy 3") && err.contains("band"), "{err}");
 }
 
+/// A binary built without the `meshopt` feature refuses `--decimator meshopt` as an input error
+/// that says why, on every command that takes the flag, before anything is decimated.
+#[cfg(not(feature = "meshopt"))]
+#[test]
+fn decimator_meshopt_without_the_feature_is_an_input_error() {
+    // In a fresh folder: `segment` without outputs would write into the working directory.
+    let dir = tempfile::tempdir().unwrap();
+    for command in ["spectrum", "segment", "band"] {
+        let (code, _, err) = run(imseg()
+            .current_dir(dir.path())
+            .args([command, "--decimator", "meshopt"])
+            .arg(cat()));
+        assert_eq!(code, 2, "{command}: {err}");
+        assert!(
+            err.contains("--decimator meshopt") && err.contains("without the `meshopt` feature"),
+            "{command}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{command}: {err}");
+    }
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "no outputs"
+    );
+}
+
 #[test]
 fn proxy_tol_sets_the_proxy_band_tolerance() {
     let band = |tol: &str| {

@@ -52,7 +52,7 @@ pub fn run(args: &BandArgs) -> CmdResult {
     band_config.n_eigen = args.band;
     band_config.mass = mass(args.mass);
     let mut dc = DecimateConfig::default();
-    dc.decimator = decimator(args.decimator);
+    dc.decimator = decimator(args.decimator)?;
 
     let t = Instant::now();
     let decimations = {

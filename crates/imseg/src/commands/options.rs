@@ -7,7 +7,7 @@ use imseg_segment::pipeline::Method;
 use imseg_segment::{BandConfig, SegmentConfig};
 
 use crate::cli::{BandOptions, DecimatorArg, MassArg, MethodArg, MethodArgs, OperatorArg};
-use crate::failure::{CmdResult, input};
+use crate::failure::{Classify, CmdResult, input};
 
 /// The mass kind a flag names.
 pub fn mass(m: MassArg) -> MassKind {
@@ -17,12 +17,17 @@ pub fn mass(m: MassArg) -> MassKind {
     }
 }
 
-/// The decimator a flag names.
-pub fn decimator(d: DecimatorArg) -> Decimator {
-    match d {
+/// The decimator a flag names, refused (an input error, exit code 2) when this build lacks it:
+/// `meshopt` without the `meshopt` feature.
+pub fn decimator(d: DecimatorArg) -> CmdResult<Decimator> {
+    let decimator = match d {
         DecimatorArg::Qem => Decimator::Qem,
         DecimatorArg::Meshopt => Decimator::Meshopt,
-    }
+    };
+    decimator
+        .check_available()
+        .input_err("--decimator meshopt")?;
+    Ok(decimator)
 }
 
 /// The operator a flag names.
@@ -52,7 +57,7 @@ pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
     c.proxy_vertices = b.proxy;
     c.proxy_threshold = b.proxy_threshold;
     c.force_full = b.full;
-    c.decimator = decimator(b.decimator);
+    c.decimator = decimator(b.decimator)?;
     c.proxy_tol = b.proxy_tol;
     Ok(c)
 }
