@@ -70,7 +70,7 @@ fn solve_levels(args: &BandArgs, mesh: &ManifoldMesh, targets: &[usize]) -> CmdR
     band_config.n_eigen = args.band;
     band_config.mass = mass(args.mass);
     let mut dc = DecimateConfig::default();
-    dc.decimator = decimator(args.decimator);
+    dc.decimator = decimator(args.decimator)?;
 
     let t = Instant::now();
     let decimations = {
