@@ -2,7 +2,7 @@
 """Writes the test shapes of README's "parts" pictures: a 12^3 cube with a 5 x 4 x 4 box on its
 +x face (`cube-box.obj`) and a thick-walled cup with a loop handle (`cup-handle.obj`), as voxel
 surfaces smoothed by Taubin's lambda|mu filter (10 steps, lambda 0.5, mu -0.53). The same
-shapes as `common::voxel_surface` + `common::taubin` in tests/tests/pipeline.rs.
+shapes as `common::voxel_surface` + `common::taubin` in tests/tests/it/pipeline.rs.
 
 Usage: scripts/cube_box.py OUT_DIR
 """

@@ -1,7 +1,7 @@
 //! Identity and reference tests for the operators: each asserts a property that holds exactly
 //! (up to the stated rounding) for the true discrete operator.
 
-mod meshes;
+use crate::meshes;
 
 use imseg_halfedge::{FaceId, HalfedgeMesh, VertexId};
 use imseg_laplacian::{

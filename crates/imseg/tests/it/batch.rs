@@ -2,7 +2,7 @@
 //! segmentation against itself, label-count errors, a PSB-like folder segmented with
 //! `-k from-gt`, resuming, sharding, merging the shards and recording failures.
 
-mod common;
+use crate::common;
 
 use common::{cat, imseg, json, run};
 

@@ -5,7 +5,7 @@
 //! `--reject-non-manifold` they are input errors naming the edge or vertex. The exact error
 //! kinds are asserted at the library level in `tests/tests/hostile.rs`.
 
-mod common;
+use crate::common;
 
 use common::{imseg, run};
 

@@ -3,7 +3,7 @@
 //! way back to the input checked face for face. Blender and MeshLab are not available here;
 //! the conventions they rely on (`g` group names, PLY property names) are what is tested.
 
-mod common;
+use crate::common;
 
 use common::{cat, imseg, run};
 use imseg_halfedge::io::{read_path, read_seg};

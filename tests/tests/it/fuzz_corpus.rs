@@ -3,8 +3,7 @@
 //! what the fuzzing campaign checked (no panic, valid soups, exact round trips, `clean()`
 //! output that builds and validates, complete index maps). A failing file is named.
 
-#[path = "../../fuzz/src/lib.rs"]
-mod fuzz_entries;
+use crate::fuzz_entries;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};

@@ -1,6 +1,6 @@
 //! Lanczos against closed-form spectra, dense references and identities.
 
-mod common;
+use crate::common;
 use common::*;
 use imseg_lanczos::{
     EigenError, LanczosConfig, Mass, Shift, lanczos, m_orthonormality_error, residuals,

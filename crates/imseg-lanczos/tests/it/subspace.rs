@@ -1,6 +1,6 @@
 //! Subspace iteration from perturbed starts, factorization reuse across shifts.
 
-mod common;
+use crate::common;
 use common::*;
 use imseg_lanczos::{
     Block, EigenError, Factorization, LanczosConfig, Mass, SubspaceConfig, Symbolic,

@@ -1,7 +1,7 @@
 //! The segmentation pipeline end to end: parts known by construction, multiresolution
 //! eigenvectors against a direct solve, determinism across thread counts, pose consistency.
 
-mod common;
+use crate::common;
 
 use imseg_halfedge::HalfedgeMesh;
 use imseg_halfedge::ManifoldMesh;

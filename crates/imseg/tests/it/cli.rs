@@ -2,7 +2,7 @@
 //! that appear only on success and never over the input, byte-identical results across thread
 //! counts.
 
-mod common;
+use crate::common;
 
 use common::{cat, imseg, json, run};
 

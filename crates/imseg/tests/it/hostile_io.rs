@@ -5,7 +5,7 @@
 //! temporary folder; device nodes are made there with mknod(1) (never in /dev), and the cases
 //! that need root, device nodes or a tmpfs mount say on stderr when they skip.
 
-mod common;
+use crate::common;
 
 use common::{imseg, json, run};
 

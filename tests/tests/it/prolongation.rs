@@ -2,7 +2,7 @@
 //! eigenspace (the premise of the multiresolution design), and does so better than the cheap
 //! collapse-representative map.
 
-mod common;
+use crate::common;
 
 use imseg_decimate::{DecimateConfig, Target, decimate_triangles, representative_prolongation};
 use imseg_halfedge::{TriangleSoup, generators};

@@ -1,0 +1,5 @@
+//! The crate's integration tests, one module per concern, linked as one test binary.
+
+mod common;
+mod lanczos;
+mod subspace;

@@ -1,0 +1,4 @@
+//! The crate's integration tests, one module per concern, linked as one test binary.
+
+mod identities;
+mod meshes;

@@ -1,0 +1,6 @@
+//! The crate's integration tests, one module per concern, linked as one test binary.
+
+mod gaps;
+mod kmeans;
+mod labels;
+mod metrics;

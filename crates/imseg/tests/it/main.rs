@@ -1,0 +1,8 @@
+//! The crate's integration tests, one module per concern, linked as one test binary.
+
+mod batch;
+mod cli;
+mod common;
+mod hostile;
+mod hostile_io;
+mod parts;
