@@ -64,6 +64,7 @@ fn dumbbell_is_split_at_its_neck() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn multiresolution_eigenvectors_match_a_direct_solve() {
     let Some(data) = common::shared_data() else {
         return;
@@ -95,6 +96,7 @@ fn multiresolution_eigenvectors_match_a_direct_solve() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn multiresolution_eigenvectors_match_a_direct_solve_through_the_partitioned_decimation() {
     // PSB 1 after two Loop subdivisions (75k vertices): large enough for the decimation's
     // partitioned first phase, whose proxy must serve the refinement as well as a single
@@ -249,6 +251,7 @@ fn worst_pose_agreement(data: &std::path::Path, animal: &str, config: &SegmentCo
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn horse_and_camel_poses_get_matching_segments() {
     let Some(data) = common::shared_data() else {
         return;

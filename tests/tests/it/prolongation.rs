@@ -119,6 +119,7 @@ fn torus_low_eigenspace_survives_decimation() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn psb_low_eigenspace_survives_decimation() {
     let Some(data) = common::shared_data() else {
         return;

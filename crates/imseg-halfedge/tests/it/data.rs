@@ -57,6 +57,7 @@ fn rows(data: &Path) -> Vec<Row> {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn shared_meshes_match_their_statistics() {
     let data = Path::new(DATA);
     if !data.join("SOURCES.md").exists() {

@@ -508,6 +508,7 @@ fn listed_counts(data: &Path) -> Vec<(PathBuf, usize, usize)> {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn every_shared_mesh_reads_with_the_listed_counts() {
     let Some(data) = shared_data() else { return };
     let rows = listed_counts(&data);
@@ -527,6 +528,7 @@ fn every_shared_mesh_reads_with_the_listed_counts() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn igea_strips_decode_to_the_derived_triangle_file() {
     let Some(data) = shared_data() else { return };
     let dir = data.join("common_3d_test_models");
@@ -543,6 +545,7 @@ fn igea_strips_decode_to_the_derived_triangle_file() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn psb_labels_have_one_line_per_face() {
     let Some(data) = shared_data() else { return };
     let soup = read_path(&data.join("psb_dev/off/1.off")).unwrap();
@@ -558,6 +561,7 @@ fn psb_labels_have_one_line_per_face() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn obj_readers_agree_with_tobj_on_real_files() {
     let Some(data) = shared_data() else { return };
     let options = tobj::LoadOptions {

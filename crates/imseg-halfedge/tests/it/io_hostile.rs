@@ -420,6 +420,7 @@ fn binary_ply_with_the_wrong_endianness_declared() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn real_binary_files_with_flipped_endianness_fail_cleanly() {
     let data = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"));
     if !data.is_dir() {

@@ -14,14 +14,8 @@ use meshes::{
 };
 use sprs::CsMat;
 
-/// `|a − b| <= abs + rel·|b|`, with the reason for the tolerance at the call site.
-fn assert_close(a: f64, b: f64, abs: f64, rel: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= abs + rel * b.abs(),
-        "{what}: {a} vs {b} (diff {:e})",
-        (a - b).abs()
-    );
-}
+// The reason for each tolerance is given at the call site.
+use imseg_testkit::assert_close;
 
 fn entry(l: &CsMat<f64>, i: usize, j: usize) -> f64 {
     *l.get(i, j).unwrap_or_else(|| panic!("no entry ({i}, {j})"))
@@ -660,6 +654,7 @@ fn check_real_mesh(name: &str, soup: &imseg_halfedge::TriangleSoup) {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn real_meshes_satisfy_the_identities() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
     let bundled = std::path::Path::new(root).join("data/cat.obj");

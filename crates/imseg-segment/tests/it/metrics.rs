@@ -25,7 +25,7 @@ fn strip(x2: f64) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
 
 fn close(a: f64, b: f64) {
     // Hand values are small rationals; the code sums a handful of terms.
-    assert!((a - b).abs() < 1e-12, "{a} != {b}");
+    imseg_testkit::assert_close(a, b, 1e-12, 0.0, "metric");
 }
 
 fn all_zero(m: &Metrics) {
@@ -345,6 +345,7 @@ fn read_seg(path: &std::path::Path) -> Vec<u32> {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn psb_human_segmentations_obey_the_identities() {
     let data = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"));
     let dir = data.join("psb_dev");
@@ -390,6 +391,7 @@ fn psb_human_segmentations_obey_the_identities() {
 }
 
 #[test]
+#[ignore = "needs ../shared/data (run with --include-ignored)"]
 fn psb_dev_humans_against_each_other_match_the_benchmark_figures() {
     // Each human segmentation scored against the model's others, mean per model, then over
     // the 38 dev models: the benchmark's definitions give 1 − RI 0.092, GCE 0.069, LCE 0.045.

@@ -125,11 +125,4 @@ pub fn disjoint(a: &CsMat<f64>, b: &CsMat<f64>) -> CsMat<f64> {
     t.to_csr()
 }
 
-/// `|a − b| ≤ abs + rel·|b|`, with a message naming the quantity.
-pub fn assert_close(a: f64, b: f64, abs: f64, rel: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= abs + rel * b.abs(),
-        "{what}: {a} vs {b} (diff {:e})",
-        (a - b).abs()
-    );
-}
+pub use imseg_testkit::assert_close;
