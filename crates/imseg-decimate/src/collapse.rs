@@ -206,7 +206,7 @@ impl<'c> Collapser<'c> {
         config: &'c DecimateConfig,
     ) -> Self {
         let n = verts.len();
-        let incidence = crate::topology::VertexFaces::new(n, &faces);
+        let incidence = crate::topology::vertex_faces(n, &faces);
         let vertex_faces: Vec<FaceList> = (0..n)
             .into_par_iter()
             .map(|v| FaceList::from_slice(incidence.of(v)))

@@ -122,7 +122,7 @@ pub(crate) fn prolongation_with_stats(
         representative.iter().all(|&r| (r as usize) < nc),
         "prolongation: a representative is >= the {nc} coarse vertices"
     );
-    let adjacency = VertexFaces::new(nc, coarse_triangles);
+    let adjacency = crate::topology::vertex_faces(nc, coarse_triangles);
     let local: Vec<Option<Hit>> = fine_positions
         .par_iter()
         .zip(representative.par_iter())

@@ -10,42 +10,13 @@ use rayon::prelude::*;
 
 use crate::DecimateError;
 
-/// Vertex-to-face incidence in compressed rows: the faces of vertex `v` are
-/// `faces[offsets[v]..offsets[v + 1]]`, in increasing face order.
-#[derive(Debug, Clone)]
-pub(crate) struct VertexFaces {
-    pub(crate) offsets: Vec<usize>,
-    pub(crate) faces: Vec<u32>,
-}
+/// Vertex-to-face incidence in compressed rows, faces ascending: the mesh crate's
+/// ([`imseg_halfedge::topology::vertex_faces`]).
+pub(crate) use imseg_halfedge::topology::VertexFaces;
 
-impl VertexFaces {
-    /// Builds the incidence of `n_vertices` vertices. Triangles must be in range.
-    pub(crate) fn new(n_vertices: usize, triangles: &[[u32; 3]]) -> Self {
-        let mut offsets = vec![0usize; n_vertices + 1];
-        for t in triangles {
-            for &v in t {
-                offsets[v as usize + 1] += 1;
-            }
-        }
-        for i in 0..n_vertices {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut fill = offsets.clone();
-        let mut faces = vec![0u32; offsets[n_vertices]];
-        for (f, t) in triangles.iter().enumerate() {
-            for &v in t {
-                faces[fill[v as usize]] = f as u32;
-                fill[v as usize] += 1;
-            }
-        }
-        Self { offsets, faces }
-    }
-
-    /// The faces around `v`.
-    #[inline]
-    pub(crate) fn of(&self, v: usize) -> &[u32] {
-        &self.faces[self.offsets[v]..self.offsets[v + 1]]
-    }
+/// The incidence of `n_vertices` vertices. Triangles must be in range.
+pub(crate) fn vertex_faces(n_vertices: usize, triangles: &[[u32; 3]]) -> VertexFaces {
+    imseg_halfedge::topology::vertex_faces(n_vertices, triangles)
 }
 
 /// `t` rotated so that `v` comes first: `(v, next, prev)` in the triangle's orientation.
@@ -116,7 +87,7 @@ pub(crate) fn validate(
             vertex: VertexId::new(v),
         });
     }
-    let vertex_faces = VertexFaces::new(n, triangles);
+    let vertex_faces = vertex_faces(n, triangles);
     let per_vertex: Vec<Result<VertexFan, DecimateError>> = (0..n)
         .into_par_iter()
         .map(|v| check_vertex(v as u32, vertex_faces.of(v), triangles))
