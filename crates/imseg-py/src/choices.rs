@@ -78,9 +78,13 @@ pub fn mass(obj: &Bound<'_, PyAny>) -> PyResult<MassKind> {
     choice(obj, "mass", &MASSES)
 }
 
-/// `decimator=`.
+/// `decimator=`, refused when this build lacks it (`"meshopt"` without the `meshopt`
+/// feature).
 pub fn decimator(obj: &Bound<'_, PyAny>) -> PyResult<Decimator> {
-    choice(obj, "decimator", &DECIMATORS)
+    let d = choice(obj, "decimator", &DECIMATORS)?;
+    d.check_available()
+        .map_err(|e| PyValueError::new_err(format!("decimator=\"meshopt\": {e}")))?;
+    Ok(d)
 }
 
 /// `operator=`.

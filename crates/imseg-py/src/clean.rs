@@ -39,13 +39,13 @@ pub fn clean<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyDict>)> {
     let soup = arrays::soup(vertices, faces)?;
     let config = choices::clean_config(weld, reject_non_manifold);
-    let Cleaned { soup, report: r } = threads::compute(py, || -> Outcome<Cleaned> {
+    let Cleaned { mesh, report: r } = threads::compute(py, || -> Outcome<Cleaned> {
         Ok(clean_soup(&soup, &config)?)
     })?;
     let TriangleSoup {
         positions,
         triangles,
-    } = soup;
+    } = mesh.into_soup();
     let d = PyDict::new(py);
     for (name, value) in [
         ("n_input_vertices", r.n_input_vertices),

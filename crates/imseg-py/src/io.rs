@@ -6,7 +6,7 @@ use imseg_halfedge::TriangleSoup;
 use imseg_halfedge::io::{
     Format, PlyOptions, WriteError, write_atomically, write_obj_groups, write_ply,
 };
-use imseg_halfedge::palette::label_colors;
+use imseg_render::label_colors;
 use pyo3::prelude::*;
 
 use crate::errors::{Failure, Outcome};

@@ -128,7 +128,7 @@ fn run_decimate(
     let cleaned = clean(input, clean_config)?;
     let mut config = DecimateConfig::with_target(Target::Vertices(target));
     config.decimator = decimator;
-    let d = decimate_triangles(&cleaned.soup.triangles, &cleaned.soup.positions, &config)?;
+    let d = decimate_triangles(cleaned.mesh.triangles(), cleaned.mesh.positions(), &config)?;
     let p = input_vertex_csr(&cleaned.report.input_vertex, &d.prolongation);
     Ok((TriangleSoup::new(d.positions, d.triangles), p))
 }

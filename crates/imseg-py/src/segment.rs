@@ -8,6 +8,7 @@ use imseg_halfedge::geometry::shared_positions;
 use imseg_halfedge::parts::vertex_labels;
 use imseg_halfedge::{CleanConfig, TriangleSoup, clean};
 use imseg_laplacian::MassKind;
+use imseg_render::palette;
 use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::options::{SegmentOptions, check_proxy};
@@ -131,9 +132,9 @@ struct Done {
 
 fn run(input: &TriangleSoup, clean_config: &CleanConfig, config: &SegmentConfig) -> Outcome<Done> {
     let cleaned = clean(input, clean_config)?;
-    let soup = &cleaned.soup;
-    check_proxy(&config.band, soup.n_vertices())?;
-    let result = imseg_segment::segment(&soup.positions, &soup.triangles, config)?;
+    let mesh = &cleaned.mesh;
+    check_proxy(&config.band, mesh.n_vertices())?;
+    let result = imseg_segment::segment(mesh, config)?;
     let map = &cleaned.report;
     let input_labels: Vec<Vec<u32>> = result
         .levels
@@ -151,18 +152,19 @@ fn run(input: &TriangleSoup, clean_config: &CleanConfig, config: &SegmentConfig)
     let counts = MeshCounts::new(
         None,
         (input.n_vertices(), input.n_faces()),
-        (soup.n_vertices(), soup.n_faces()),
+        (mesh.n_vertices(), mesh.n_faces()),
     );
     let report = serde_json::to_value(SegmentReport::new(
         &result,
         &counts,
         &input_labels,
         config.refine.tol,
+        palette,
     ))?;
     let unwelded = if in_pieces(&result) {
-        (shared_positions(&soup.positions), soup.n_vertices())
+        (shared_positions(mesh.positions()), mesh.n_vertices())
     } else {
-        (0, soup.n_vertices())
+        (0, mesh.n_vertices())
     };
     let levels = result
         .levels

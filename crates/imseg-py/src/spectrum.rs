@@ -105,13 +105,13 @@ fn run(
     vectors: bool,
 ) -> Outcome<Done> {
     let cleaned = clean(input, clean_config)?;
-    let soup = &cleaned.soup;
-    check_proxy(config, soup.n_vertices())?;
-    let band = compute_band(&soup.positions, &soup.triangles, config)?;
+    let mesh = &cleaned.mesh;
+    check_proxy(config, mesh.n_vertices())?;
+    let band = compute_band(mesh.positions(), mesh.triangles(), config)?;
     let counts = MeshCounts::new(
         None,
         (input.n_vertices(), input.n_faces()),
-        (soup.n_vertices(), soup.n_faces()),
+        (mesh.n_vertices(), mesh.n_faces()),
     );
     let report = SpectrumReport::new(&band, &counts, config.operator, config.mass);
     let candidates = report
@@ -126,7 +126,7 @@ fn run(
         let values = input_vertex_rows(
             &cleaned.report.input_vertex,
             fine.as_slice(),
-            soup.n_vertices(),
+            mesh.n_vertices(),
             fine.n_cols(),
             f64::NAN,
         );

@@ -5,7 +5,6 @@
 //! Serialized through `serde_json::to_value`, objects come out with their keys sorted (no
 //! `preserve_order`), which is the order the command line has always printed.
 
-use imseg_halfedge::palette::palette;
 use imseg_laplacian::MassKind;
 use serde::Serialize;
 
@@ -79,8 +78,7 @@ pub struct LevelReport<'a> {
     pub segments: usize,
     /// Faces per segment (clean mesh).
     pub segment_sizes: &'a [usize],
-    /// The RGB colour of each segment in the coloured outputs
-    /// ([`imseg_halfedge::palette`]).
+    /// The RGB colour of each segment in the coloured outputs (the front end's palette).
     pub segment_colors: Vec<[u8; 3]>,
     /// Faces of the input that carry a label (all of them).
     pub input_faces_labelled: usize,
@@ -169,14 +167,16 @@ pub fn in_pieces(r: &Segmentation) -> bool {
 
 impl<'a> SegmentReport<'a> {
     /// The report of `r` on the mesh `mesh`; `input_labels` are the face labels of each level
-    /// in the input's numbering ([`crate::input_face_labels`]) and `tol` the refinement's
-    /// residual tolerance.
+    /// in the input's numbering ([`crate::input_face_labels`]), `tol` the refinement's
+    /// residual tolerance and `palette(n)` the colours of n segments in the coloured outputs
+    /// (`imseg_render::palette`: the pipeline does not draw).
     #[must_use]
     pub fn new(
         r: &'a Segmentation,
         mesh: &'a MeshCounts,
         input_labels: &[Vec<u32>],
         tol: f64,
+        palette: impl Fn(usize) -> Vec<[u8; 3]>,
     ) -> Self {
         let values = r.band.eigenvalues();
         Self {

@@ -59,14 +59,22 @@ pub fn mesh_failure(e: PipelineError, loaded: &Loaded) -> Failure {
 
 /// "hint: … --weld joins them" when vertices that share a position were kept apart.
 pub fn weld_hint(loaded: &Loaded) -> Option<String> {
-    let shared = imseg_halfedge::geometry::shared_positions(&loaded.soup.positions);
+    let shared = imseg_halfedge::geometry::shared_positions(loaded.mesh.positions());
     (shared > 0).then(|| {
         format!(
             "hint: {shared} of {} vertices share their position with another vertex, so the \
              faces are not connected there; --weld joins them",
-            loaded.soup.n_vertices()
+            loaded.mesh.n_vertices()
         )
     })
+}
+
+/// The file name of `path` without folders, for plot titles.
+pub fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
 }
 
 /// Prints a JSON value as one line on stdout.

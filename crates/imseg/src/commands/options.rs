@@ -8,7 +8,7 @@ use imseg_segment::pipeline::Method;
 use imseg_segment::{BandConfig, SegmentConfig};
 
 use crate::cli::{BandOptions, DecimatorArg, MassArg, MethodArg, MethodArgs, OperatorArg};
-use crate::failure::{CmdResult, input};
+use crate::failure::{Classify, CmdResult, input};
 
 /// The mass kind a flag names.
 pub fn mass(m: MassArg) -> MassKind {
@@ -18,12 +18,17 @@ pub fn mass(m: MassArg) -> MassKind {
     }
 }
 
-/// The decimator a flag names.
-pub fn decimator(d: DecimatorArg) -> Decimator {
-    match d {
+/// The decimator a flag names, refused (an input error, exit code 2) when this build lacks it:
+/// `meshopt` without the `meshopt` feature.
+pub fn decimator(d: DecimatorArg) -> CmdResult<Decimator> {
+    let decimator = match d {
         DecimatorArg::Qem => Decimator::Qem,
         DecimatorArg::Meshopt => Decimator::Meshopt,
-    }
+    };
+    decimator
+        .check_available()
+        .input_err("--decimator meshopt")?;
+    Ok(decimator)
 }
 
 /// The operator a flag names.
@@ -35,24 +40,25 @@ pub fn operator(o: OperatorArg) -> Operator {
     }
 }
 
-/// The library's band options of the shared band flags.
-pub fn band_options(b: &BandOptions) -> imseg_segment::options::BandOptions {
+/// The library's band options of the shared band flags (`--decimator meshopt` refused when
+/// this build lacks it).
+pub fn band_options(b: &BandOptions) -> CmdResult<imseg_segment::options::BandOptions> {
     let mut o = imseg_segment::options::BandOptions::default();
     o.band = b.band;
     o.mass = mass(b.mass);
     o.proxy = b.proxy;
     o.proxy_threshold = b.proxy_threshold;
     o.full = b.full;
-    o.decimator = decimator(b.decimator);
+    o.decimator = decimator(b.decimator)?;
     o.proxy_tol = b.proxy_tol;
-    o
+    Ok(o)
 }
 
 /// The band configuration of the shared band flags, checked by the library (the band holds at
 /// least one eigenvalue). Whether the proxy can hold the band depends on the mesh:
 /// [`check_proxy`].
 pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
-    band_options(b).config().map_err(input)
+    band_options(b)?.config().map_err(input)
 }
 
 /// The library's method options of the method flags.

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use imseg_halfedge::io::{PlyOptions, write_ply, write_seg};
-use imseg_halfedge::palette::label_colors;
+use imseg_render::{label_colors, palette};
 use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::options::SegmentOptions;
@@ -55,10 +55,9 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     }
     let config = config(args)?;
     let loaded = load(&mesh_path, &args.clean)?;
-    check_proxy(&config.band, loaded.soup.n_vertices())?;
+    check_proxy(&config.band, loaded.mesh.n_vertices())?;
     let result = {
-        let soup = &loaded.soup;
-        let n = soup.n_vertices();
+        let n = loaded.mesh.n_vertices();
         let _stage = progress::stage(if config.band.uses_proxy(n) {
             format!(
                 "segmenting {n} vertices (band on a {}-vertex proxy, then refinement)",
@@ -67,7 +66,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         } else {
             format!("segmenting {n} vertices")
         });
-        segment(&soup.positions, &soup.triangles, &config).map_err(|e| mesh_failure(e, &loaded))?
+        segment(&loaded.mesh, &config).map_err(|e| mesh_failure(e, &loaded))?
     };
     // Several components may be a soup that was never welded: say how to join it.
     if in_pieces(&result) {
@@ -231,7 +230,7 @@ fn stem(path: &Path) -> String {
 /// The flags as the library's options, checked by the library.
 fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
     let mut o = SegmentOptions::default();
-    o.band = band_options(&args.band);
+    o.band = band_options(&args.band)?;
     o.k = args.k.parse().map_err(input)?;
     o.method = method_options(&args.method);
     o.hierarchy = args.hierarchy;
@@ -277,9 +276,9 @@ fn report(
     let counts = MeshCounts::new(
         Some(loaded.path.display().to_string()),
         (loaded.input_vertices, loaded.input_faces),
-        (loaded.soup.n_vertices(), loaded.soup.n_faces()),
+        (loaded.mesh.n_vertices(), loaded.mesh.n_faces()),
     );
-    serde_json::to_value(SegmentReport::new(r, &counts, input_labels, tol))
+    serde_json::to_value(SegmentReport::new(r, &counts, input_labels, tol, palette))
         .runtime_err("cannot encode the report")
 }
 
@@ -289,8 +288,8 @@ fn human(r: &Segmentation, loaded: &Loaded) -> String {
         out,
         "{}: {} vertices, {} faces",
         loaded.path.display(),
-        loaded.soup.n_vertices(),
-        loaded.soup.n_faces()
+        loaded.mesh.n_vertices(),
+        loaded.mesh.n_faces()
     );
     match &r.band.proxy {
         Some(d) => {

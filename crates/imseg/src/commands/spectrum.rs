@@ -2,16 +2,16 @@
 
 use std::fmt::Write as _;
 
+use imseg_render::{band_panel, plot_svg};
 use imseg_segment::report::{MeshCounts, SpectrumReport};
 use imseg_segment::{Band, BandConfig, compute_band};
 
 use crate::cli::SpectrumArgs;
 use crate::commands::options::{band_config, check_proxy, operator};
-use crate::commands::{mesh_failure, print_json, print_text};
+use crate::commands::{file_name, mesh_failure, print_json, print_text};
 use crate::failure::{Classify, CmdResult, input};
 use crate::load::load;
 use crate::output::Guard;
-use crate::plot::{Panel, Series, render};
 use crate::progress;
 
 /// Runs `imseg spectrum`.
@@ -26,7 +26,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     let loaded = load(&args.mesh, &args.clean)?;
     let mut config = band_config(&args.band)?;
     config.operator = operator(args.operator);
-    let n = loaded.soup.n_vertices();
+    let n = loaded.mesh.n_vertices();
     check_proxy(&config, n)?;
     let message = if config.uses_proxy(n) {
         format!(
@@ -38,17 +38,17 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     };
     let band = {
         let _stage = progress::stage(message);
-        compute_band(&loaded.soup.positions, &loaded.soup.triangles, &config)
+        compute_band(loaded.mesh.positions(), loaded.mesh.triangles(), &config)
             .map_err(|e| mesh_failure(e, &loaded))?
     };
     let counts = MeshCounts::new(
         Some(args.mesh.display().to_string()),
         (loaded.input_vertices, loaded.input_faces),
-        (n, loaded.soup.n_faces()),
+        (n, loaded.mesh.n_faces()),
     );
     let report = report(&band, &counts, &config)?;
     if let Some(p) = &args.plot {
-        let svg = plot(&band, &report, &crate::plot::file_name(&args.mesh));
+        let svg = plot(&band, &report, &file_name(&args.mesh));
         guard.write(p, |w| w.write_all(svg.as_bytes()))?;
     }
     guard.commit()?;
@@ -147,30 +147,20 @@ fn human(r: &serde_json::Value) -> String {
 
 /// The band against its index with the three best gaps shaded (the paper's Figure 1).
 fn plot(band: &Band, report: &serde_json::Value, title: &str) -> String {
-    let values = band.eigenvalues();
-    let marks = report["candidates"]
+    let gaps: Vec<usize> = report["candidates"]
         .as_array()
         .map(|a| {
             a.iter()
                 .take(3)
                 .filter_map(|c| c["k"].as_u64())
-                .map(|k| (k as f64 - 1.0, k as f64, format!("k={k}")))
+                .map(|k| k as usize)
                 .collect()
         })
         .unwrap_or_default();
-    let panel = Panel {
-        title: format!("band of {title}"),
-        x_label: "index".into(),
-        y_label: "eigenvalue".into(),
-        series: vec![Series {
-            label: format!("{} vertices", band.solved_vertices),
-            points: values
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| (i as f64, v))
-                .collect(),
-        }],
-        marks,
-    };
-    render(&[panel])
+    plot_svg(&[band_panel(
+        title,
+        band.eigenvalues(),
+        band.solved_vertices,
+        &gaps,
+    )])
 }
