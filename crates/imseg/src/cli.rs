@@ -93,6 +93,8 @@ pub struct BatchArgs {
     pub band: BandOptions,
     #[command(flatten)]
     pub method: MethodArgs,
+    #[command(flatten)]
+    pub segmentation: SegmentationArgs,
     /// Score the labels as they are, without first splitting every predicted segment into
     /// its face-connected pieces (the benchmark's preprocessing, on by default).
     #[arg(long)]
@@ -443,6 +445,16 @@ pub struct SegmentArgs {
     pub method: MethodArgs,
     #[command(flatten)]
     pub band: BandOptions,
+    #[command(flatten)]
+    pub segmentation: SegmentationArgs,
+    #[command(flatten)]
+    pub clean: CleanArgs,
+}
+
+/// The segmentation flags `segment` and `batch` share beside the band and the method: how
+/// `-k auto` ranks gaps, how vertices are embedded, and the refinement's tolerance.
+#[derive(Debug, Args)]
+pub struct SegmentationArgs {
     /// Gap ranking rule for -k auto and --hierarchy.
     #[arg(long, value_enum, default_value_t = GapRuleArg::Default)]
     pub gap_rule: GapRuleArg,
@@ -452,6 +464,4 @@ pub struct SegmentArgs {
     /// Residual tolerance of the full-resolution refinement.
     #[arg(long, default_value_t = 1e-6)]
     pub tol: f64,
-    #[command(flatten)]
-    pub clean: CleanArgs,
 }

@@ -58,7 +58,7 @@ use serde_json::json;
 
 use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs, PartsFormat};
 use crate::commands::eval::{METRIC_TITLES, cell, count_segments, metrics_json};
-use crate::commands::options::{band_config, check_proxy};
+use crate::commands::options::{check_proxy, segment_options};
 use crate::commands::{mesh_failure, note, print_json, print_text};
 use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::{Loaded, load};
@@ -752,9 +752,10 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     std::fs::create_dir_all(&args.out)
         .input_err(format!("cannot create folder {}", args.out.display()))?;
     let _shard_lock = lock_shard(&args.out, shard, shards)?;
-    let mut config = SegmentConfig::default();
-    config.band = band_config(&args.band)?;
-    crate::commands::options::apply_method(&args.method, &mut config)?;
+    // The same options as `segment`; k is set per model.
+    let config = segment_options(&args.band, &args.method, &args.segmentation)?
+        .config()
+        .map_err(input)?;
     let b = &args.band;
     let ctx = Context {
         out: args.out.clone(),
@@ -763,7 +764,7 @@ pub fn run(args: &BatchArgs) -> CmdResult {
         component_split: !args.no_component_split,
         parts: args.parts.then_some(args.parts_format),
         settings: format!(
-            "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}{}",
+            "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}{}{}",
             k.name(),
             b.band,
             b.mass,
@@ -772,6 +773,7 @@ pub fn run(args: &BatchArgs) -> CmdResult {
             if b.full { " --full" } else { "" },
             b.decimator,
             crate::commands::options::method_flags(&args.method),
+            crate::commands::options::segmentation_flags(&args.segmentation),
             if args.no_component_split {
                 " --no-component-split"
             } else {

@@ -2,12 +2,17 @@
 
 use imseg_decimate::Decimator;
 use imseg_laplacian::MassKind;
+use imseg_segment::BandConfig;
 use imseg_segment::band::Operator;
-use imseg_segment::options::MethodOptions;
+use imseg_segment::embedding::EmbeddingKind;
+use imseg_segment::gaps::GapRule;
+use imseg_segment::options::{MethodOptions, SegmentOptions};
 use imseg_segment::pipeline::Method;
-use imseg_segment::{BandConfig, SegmentConfig};
 
-use crate::cli::{BandOptions, DecimatorArg, MassArg, MethodArg, MethodArgs, OperatorArg};
+use crate::cli::{
+    BandOptions, DecimatorArg, EmbeddingArg, GapRuleArg, MassArg, MethodArg, MethodArgs,
+    OperatorArg, SegmentationArgs,
+};
 use crate::failure::{Classify, CmdResult, input};
 
 /// The mass kind a flag names.
@@ -61,6 +66,48 @@ pub fn band_config(b: &BandOptions) -> CmdResult<BandConfig> {
     band_options(b)?.config().map_err(input)
 }
 
+/// The library's segmentation options of the flags `segment` and `batch` share (k and the
+/// hierarchy are the caller's).
+pub fn segment_options(
+    band: &BandOptions,
+    method: &MethodArgs,
+    seg: &SegmentationArgs,
+) -> CmdResult<SegmentOptions> {
+    let mut o = SegmentOptions::default();
+    o.band = band_options(band)?;
+    o.method = method_options(method);
+    o.gap_rule = match seg.gap_rule {
+        GapRuleArg::Default => GapRule::default(),
+        GapRuleArg::Absolute => GapRule::Absolute,
+        GapRuleArg::Relative => GapRule::Relative,
+    };
+    o.embedding = match seg.embedding {
+        EmbeddingArg::Paper => EmbeddingKind::Paper,
+        EmbeddingArg::Scaled => EmbeddingKind::Scaled,
+    };
+    o.tol = seg.tol;
+    Ok(o)
+}
+
+/// The segmentation flags as they would be typed, for batch settings: only those away from
+/// their defaults, so that the settings of a default run stay what they were.
+#[must_use]
+pub fn segmentation_flags(seg: &SegmentationArgs) -> String {
+    let mut out = String::new();
+    match seg.gap_rule {
+        GapRuleArg::Default => {}
+        GapRuleArg::Absolute => out.push_str(" --gap-rule absolute"),
+        GapRuleArg::Relative => out.push_str(" --gap-rule relative"),
+    }
+    if seg.embedding == EmbeddingArg::Scaled {
+        out.push_str(" --embedding scaled");
+    }
+    if seg.tol != 1e-6 {
+        out.push_str(&format!(" --tol {:e}", seg.tol));
+    }
+    out
+}
+
 /// The library's method options of the method flags.
 pub fn method_options(m: &MethodArgs) -> MethodOptions {
     let mut o = MethodOptions::default();
@@ -71,11 +118,6 @@ pub fn method_options(m: &MethodArgs) -> MethodOptions {
     o.paper = m.paper;
     o.prolongated_band = m.prolongated_band;
     o
-}
-
-/// Applies the method flags to a segmentation configuration.
-pub fn apply_method(m: &MethodArgs, c: &mut SegmentConfig) -> CmdResult {
-    method_options(m).apply(c).map_err(input)
 }
 
 /// The method flags as they would be typed, for batch settings.

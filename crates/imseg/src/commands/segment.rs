@@ -5,14 +5,11 @@ use std::path::{Path, PathBuf};
 
 use imseg_halfedge::io::{PlyOptions, write_ply, write_seg};
 use imseg_render::{label_colors, palette};
-use imseg_segment::embedding::EmbeddingKind;
-use imseg_segment::gaps::GapRule;
-use imseg_segment::options::SegmentOptions;
 use imseg_segment::report::{MeshCounts, SegmentReport, in_pieces, largest_residual};
 use imseg_segment::{Level, SegmentConfig, Segmentation, input_face_labels, segment};
 
-use crate::cli::{EmbeddingArg, GapRuleArg, SegmentArgs};
-use crate::commands::options::{band_options, check_proxy, method_options};
+use crate::cli::SegmentArgs;
+use crate::commands::options::{check_proxy, segment_options};
 use crate::commands::render::{check_picture, write_picture};
 use crate::commands::{mesh_failure, note, print_json, print_text, weld_hint};
 use crate::failure::{Classify, CmdResult, input};
@@ -112,7 +109,7 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
         write_picture(&guard, p, &loaded.input, &input_labels[0], &args.picture)?;
     }
     let index_map = parts.write(&guard, &mesh_path, &loaded.input, &input_labels[0])?;
-    let mut report = report(&result, &loaded, &input_labels, args.tol)?;
+    let mut report = report(&result, &loaded, &input_labels, args.segmentation.tol)?;
     if let Some(map) = index_map {
         // The way back from the per-part files to the input, as in --index-map.
         report["index_map"] = map;
@@ -121,11 +118,11 @@ pub fn run(args: &SegmentArgs) -> CmdResult {
     // and both the report (`tolerance_met`) and stderr say that the tolerance was not met.
     // With --prolongated-band nothing is refined and the residuals are unknown: the report
     // says null rather than claiming the tolerance, and there is nothing to warn about.
-    if let Some(worst) = largest_residual(&result).filter(|&w| w > args.tol) {
+    if let Some(worst) = largest_residual(&result).filter(|&w| w > args.segmentation.tol) {
         note(&format!(
             "imseg: warning: --tol {:e} was not reached: the largest residual of the \
              eigenpairs is {worst:.1e} (f64 arithmetic rarely gets below about 1e-12)",
-            args.tol
+            args.segmentation.tol
         ));
     }
     if let Some(p) = &outputs.json_file {
@@ -229,21 +226,9 @@ fn stem(path: &Path) -> String {
 
 /// The flags as the library's options, checked by the library.
 fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
-    let mut o = SegmentOptions::default();
-    o.band = band_options(&args.band)?;
+    let mut o = segment_options(&args.band, &args.method, &args.segmentation)?;
     o.k = args.k.parse().map_err(input)?;
-    o.method = method_options(&args.method);
     o.hierarchy = args.hierarchy;
-    o.gap_rule = match args.gap_rule {
-        GapRuleArg::Default => GapRule::default(),
-        GapRuleArg::Absolute => GapRule::Absolute,
-        GapRuleArg::Relative => GapRule::Relative,
-    };
-    o.embedding = match args.embedding {
-        EmbeddingArg::Paper => EmbeddingKind::Paper,
-        EmbeddingArg::Scaled => EmbeddingKind::Scaled,
-    };
-    o.tol = args.tol;
     o.config().map_err(input)
 }
 

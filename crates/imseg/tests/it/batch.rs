@@ -513,3 +513,50 @@ fn batch_writes_the_parts_of_every_model_into_its_folder() {
         assert_eq!(faces, 15894, "every face of {model} in one part");
     }
 }
+
+#[test]
+fn batch_takes_the_segmentation_flags_of_segment_and_records_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("psb");
+    psb_eight(&data);
+    let out = tmp.path().join("out");
+    let flags = [
+        "--method",
+        "kmeans",
+        "--gap-rule",
+        "relative",
+        "--embedding",
+        "scaled",
+        "--tol",
+        "1e-7",
+    ];
+    let (code, _, err) = run(imseg()
+        .arg("batch")
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .args(["-k", "auto"])
+        .args(flags));
+    assert_eq!(code, 0, "{err}");
+    let first = summary(&out).into_iter().next().expect("a model");
+    let model = first["model"].as_str().expect("model name").to_string();
+    let record = json(&std::fs::read_to_string(out.join(format!("{model}.json"))).unwrap());
+    let settings = record["settings"].as_str().expect("settings");
+    for f in [
+        "--method kmeans",
+        "--gap-rule relative",
+        "--embedding scaled",
+        "--tol 1e-7",
+    ] {
+        assert!(settings.contains(f), "{settings}");
+    }
+    // A bad value is refused by the library's check, before any model runs.
+    let (code, _, err) = run(imseg()
+        .arg("batch")
+        .arg(&data)
+        .arg("--out")
+        .arg(tmp.path().join("bad"))
+        .arg("--tol=-1"));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--tol must be positive"), "{err}");
+}
