@@ -1,5 +1,6 @@
 //! Command-line arguments. Every flag named by an issue keeps exactly that name.
 
+use imseg_segment::KChoice;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -80,8 +81,8 @@ pub struct BatchArgs {
     pub out: PathBuf,
     /// Segments per model: `auto`, `from-gt` (the benchmark's ByModel count: the most common
     /// segment count of the model's ground truths, ties toward the median), or a number.
-    #[arg(short = 'k', long = "k", default_value = "auto")]
-    pub k: String,
+    #[arg(short = 'k', long = "k", default_value = "auto", value_parser = KRule::parse)]
+    pub k: KRule,
     /// Process only shard i of n (`i/n`, 0-based): the sorted file list is split
     /// deterministically, so a cluster job array can run the shards anywhere.
     #[arg(long, value_name = "i/n")]
@@ -415,8 +416,8 @@ pub struct SegmentArgs {
     pub mesh: Option<PathBuf>,
     /// Number of segments: a number, or `auto` (read off the merges with the parts stages; the
     /// best-ranked gap candidate in [2, 20] with `--method kmeans`).
-    #[arg(short = 'k', long = "k", default_value = "auto")]
-    pub k: String,
+    #[arg(short = 'k', long = "k", default_value = "auto", value_parser = parse_k)]
+    pub k: KChoice,
     /// Segment at every gap candidate (the paper's hierarchy); needs --out.
     #[arg(long)]
     pub hierarchy: bool,
@@ -464,4 +465,50 @@ pub struct SegmentationArgs {
     /// Residual tolerance of the full-resolution refinement.
     #[arg(long, default_value_t = 1e-6)]
     pub tol: f64,
+}
+
+/// `-k` of `segment`, parsed once into the library's type by the library's own rule.
+fn parse_k(s: &str) -> Result<KChoice, String> {
+    s.parse()
+        .map_err(|e: imseg_segment::PipelineError| e.to_string())
+}
+
+/// How `batch` chooses k per model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KRule {
+    /// `-k auto`.
+    Auto,
+    /// The benchmark's ByModel count of the model's ground truths.
+    FromGt,
+    /// The same k for every model.
+    Fixed(usize),
+}
+
+impl KRule {
+    /// `auto`, `from-gt` or a positive number.
+    ///
+    /// # Errors
+    /// A message naming the value.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "auto" => Ok(Self::Auto),
+            "from-gt" => Ok(Self::FromGt),
+            _ => match s.parse::<usize>() {
+                Ok(k) if k >= 1 => Ok(Self::Fixed(k)),
+                _ => Err(format!(
+                    "-k takes `auto`, `from-gt` or a positive number, not `{s}`"
+                )),
+            },
+        }
+    }
+
+    /// The value as typed.
+    #[must_use]
+    pub fn name(self) -> String {
+        match self {
+            Self::Auto => "auto".into(),
+            Self::FromGt => "from-gt".into(),
+            Self::Fixed(k) => k.to_string(),
+        }
+    }
 }

@@ -56,7 +56,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs, PartsFormat};
+use crate::cli::{BatchArgs, BatchReportArgs, CleanArgs, KRule, PartsFormat};
 use crate::commands::eval::{METRIC_TITLES, cell, count_segments, metrics_json};
 use crate::commands::options::{check_proxy, segment_options};
 use crate::commands::{mesh_failure, note, print_json, print_text};
@@ -131,37 +131,6 @@ struct SummaryLine {
     metrics: Option<Metrics>,
     /// Why the model failed, None on success.
     error: Option<String>,
-}
-
-/// How k is chosen per model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum KRule {
-    Auto,
-    FromGt,
-    Fixed(usize),
-}
-
-impl KRule {
-    fn parse(s: &str) -> CmdResult<Self> {
-        match s {
-            "auto" => Ok(Self::Auto),
-            "from-gt" => Ok(Self::FromGt),
-            _ => match s.parse::<usize>() {
-                Ok(k) if k >= 1 => Ok(Self::Fixed(k)),
-                _ => Err(input(format!(
-                    "-k takes `auto`, `from-gt` or a positive number, not `{s}`"
-                ))),
-            },
-        }
-    }
-
-    fn name(self) -> String {
-        match self {
-            Self::Auto => "auto".into(),
-            Self::FromGt => "from-gt".into(),
-            Self::Fixed(k) => k.to_string(),
-        }
-    }
 }
 
 /// A model of the batch.
@@ -731,7 +700,7 @@ fn log(bar: &ProgressBar, done: usize, total: usize, line: &SummaryLine) {
 
 /// Runs `imseg batch`.
 pub fn run(args: &BatchArgs) -> CmdResult {
-    let k = KRule::parse(&args.k)?;
+    let k = args.k;
     let (shard, shards) = match &args.shard {
         Some(s) => parse_shard(s)?,
         None => (0, 1),

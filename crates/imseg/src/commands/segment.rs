@@ -227,7 +227,7 @@ fn stem(path: &Path) -> String {
 /// The flags as the library's options, checked by the library.
 fn config(args: &SegmentArgs) -> CmdResult<SegmentConfig> {
     let mut o = segment_options(&args.band, &args.method, &args.segmentation)?;
-    o.k = args.k.parse().map_err(input)?;
+    o.k = args.k;
     o.hierarchy = args.hierarchy;
     o.config().map_err(input)
 }
