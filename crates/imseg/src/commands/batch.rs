@@ -700,7 +700,6 @@ fn log(bar: &ProgressBar, done: usize, total: usize, line: &SummaryLine) {
 
 /// Runs `imseg batch`.
 pub fn run(args: &BatchArgs) -> CmdResult {
-    let k = args.k;
     let (shard, shards) = match &args.shard {
         Some(s) => parse_shard(s)?,
         None => (0, 1),
@@ -721,122 +720,23 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     std::fs::create_dir_all(&args.out)
         .input_err(format!("cannot create folder {}", args.out.display()))?;
     let _shard_lock = lock_shard(&args.out, shard, shards)?;
-    // The same options as `segment`; k is set per model.
-    let config = segment_options(&args.band, &args.method, &args.segmentation)?
-        .config()
-        .map_err(input)?;
-    let b = &args.band;
-    let ctx = Context {
-        out: args.out.clone(),
-        k,
-        config,
-        component_split: !args.no_component_split,
-        parts: args.parts.then_some(args.parts_format),
-        settings: format!(
-            "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}{}{}",
-            k.name(),
-            b.band,
-            b.mass,
-            b.proxy,
-            b.proxy_threshold,
-            if b.full { " --full" } else { "" },
-            b.decimator,
-            crate::commands::options::method_flags(&args.method),
-            crate::commands::options::segmentation_flags(&args.segmentation),
-            if args.no_component_split {
-                " --no-component-split"
-            } else {
-                ""
-            }
-        ),
-    };
+    let ctx = context(args)?;
     let summary_path = args.out.join(SUMMARY);
-    let summarized = summarized_models(&summary_path);
     let appender = Appender::open(summary_path.clone())?;
-
     let bar = progress_bar(models.len());
-    let total = models.len();
-    let mut skipped = 0usize;
-    let mut todo: Vec<&Model> = Vec::new();
-    for m in &models {
-        match finished_line(&args.out, m) {
-            Some((_, settings)) if settings != ctx.settings => {
-                bar.finish_and_clear();
-                return Err(input(format!(
-                    "{} was made with other settings ({settings}, now {}); use a fresh --out \
-                     folder to compare settings",
-                    args.out.join(format!("{}.json", m.name)).display(),
-                    ctx.settings
-                )));
-            }
-            Some((line, _)) => {
-                if !summarized.contains(&m.name) {
-                    appender.append(&line)?;
-                }
-                skipped += 1;
-                bar.inc(1);
-            }
-            None => todo.push(m),
-        }
-    }
-    if skipped > 0 {
-        bar.suspend(|| {
-            note(&format!(
-                "imseg: {skipped} of {total} models already done in {}, skipped",
-                args.out.display()
-            ));
-        });
-    }
-
-    let next = AtomicUsize::new(0);
-    let finished = AtomicUsize::new(skipped);
-    // Models another process claimed or finished after the scan.
-    let elsewhere = AtomicUsize::new(0);
-    let failures: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
-    let work = || {
-        loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            let Some(model) = todo.get(i) else { break };
-            let _claim = match claim_model(&ctx, model) {
-                Ok(lock) => lock,
-                Err(why) => {
-                    elsewhere.fetch_add(1, Ordering::Relaxed);
-                    let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
-                    bar.suspend(|| note(&format!("imseg: [{done}/{total}] {}: {why}", model.name)));
-                    bar.inc(1);
-                    continue;
-                }
-            };
-            bar.set_message(model.name.clone());
-            let mut outcome = process(model, &ctx);
-            if let Err(f) = appender.append(&outcome.line) {
-                outcome.ok = false;
-                outcome.line.error.get_or_insert_with(|| message(&f));
-            }
-            let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
-            log(&bar, done, total, &outcome.line);
-            if !outcome.ok {
-                failures
-                    .lock()
-                    .unwrap_or_else(std::sync::PoisonError::into_inner)
-                    .push((i, outcome.line.error.clone().unwrap_or_default()));
-            }
-            bar.inc(1);
-        }
-    };
-    std::thread::scope(|s| {
-        for _ in 1..args.jobs.min(todo.len()) {
-            s.spawn(work);
-        }
-        work();
-    });
+    let (todo, skipped) = scan_finished(&ctx, &models, &summary_path, &appender, &bar)?;
+    let (failures, elsewhere) = segment_all(
+        &ctx,
+        &todo,
+        skipped,
+        models.len(),
+        args.jobs,
+        &appender,
+        &bar,
+    );
     bar.finish_and_clear();
 
-    let mut failures = failures
-        .into_inner()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    failures.sort_by_key(|f| f.0);
-    let elsewhere = elsewhere.into_inner();
+    let total = models.len();
     let processed = todo.len() - elsewhere;
     let mut text = format!(
         "{total} models (shard {shard}/{shards} of {}): {} segmented, {} skipped, {} failed; summary in {}\n",
@@ -859,6 +759,146 @@ pub fn run(args: &BatchArgs) -> CmdResult {
             summary_path.display()
         )))
     }
+}
+
+/// The options every model runs with, and their settings line (stored with each model, so
+/// that resuming never mixes results of different settings).
+fn context(args: &BatchArgs) -> CmdResult<Context> {
+    // The same options as `segment`; k is set per model.
+    let config = segment_options(&args.band, &args.method, &args.segmentation)?
+        .config()
+        .map_err(input)?;
+    let b = &args.band;
+    Ok(Context {
+        out: args.out.clone(),
+        k: args.k,
+        config,
+        component_split: !args.no_component_split,
+        parts: args.parts.then_some(args.parts_format),
+        settings: format!(
+            "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}{}{}",
+            args.k.name(),
+            b.band,
+            b.mass,
+            b.proxy,
+            b.proxy_threshold,
+            if b.full { " --full" } else { "" },
+            b.decimator,
+            crate::commands::options::method_flags(&args.method),
+            crate::commands::options::segmentation_flags(&args.segmentation),
+            if args.no_component_split {
+                " --no-component-split"
+            } else {
+                ""
+            }
+        ),
+    })
+}
+
+/// The models still to do. A model finished earlier with the same settings is skipped (and
+/// its summary line restored if a killed run lost it); with other settings the batch is
+/// refused.
+fn scan_finished<'m>(
+    ctx: &Context,
+    models: &'m [Model],
+    summary_path: &Path,
+    appender: &Appender,
+    bar: &ProgressBar,
+) -> CmdResult<(Vec<&'m Model>, usize)> {
+    let summarized = summarized_models(summary_path);
+    let mut skipped = 0usize;
+    let mut todo = Vec::new();
+    for m in models {
+        match finished_line(&ctx.out, m) {
+            Some((_, settings)) if settings != ctx.settings => {
+                bar.finish_and_clear();
+                return Err(input(format!(
+                    "{} was made with other settings ({settings}, now {}); use a fresh --out \
+                     folder to compare settings",
+                    ctx.out.join(format!("{}.json", m.name)).display(),
+                    ctx.settings
+                )));
+            }
+            Some((line, _)) => {
+                if !summarized.contains(&m.name) {
+                    appender.append(&line)?;
+                }
+                skipped += 1;
+                bar.inc(1);
+            }
+            None => todo.push(m),
+        }
+    }
+    if skipped > 0 {
+        bar.suspend(|| {
+            note(&format!(
+                "imseg: {skipped} of {} models already done in {}, skipped",
+                models.len(),
+                ctx.out.display()
+            ));
+        });
+    }
+    Ok((todo, skipped))
+}
+
+/// Segments `todo` on `jobs` threads, each claiming the next model; returns the failures (by
+/// position in `todo`, in that order) and how many models another process claimed or
+/// finished after the scan.
+fn segment_all(
+    ctx: &Context,
+    todo: &[&Model],
+    skipped: usize,
+    total: usize,
+    jobs: usize,
+    appender: &Appender,
+    bar: &ProgressBar,
+) -> (Vec<(usize, String)>, usize) {
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(skipped);
+    let elsewhere = AtomicUsize::new(0);
+    let failures: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
+    let work = || {
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(model) = todo.get(i) else { break };
+            let _claim = match claim_model(ctx, model) {
+                Ok(lock) => lock,
+                Err(why) => {
+                    elsewhere.fetch_add(1, Ordering::Relaxed);
+                    let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    bar.suspend(|| note(&format!("imseg: [{done}/{total}] {}: {why}", model.name)));
+                    bar.inc(1);
+                    continue;
+                }
+            };
+            bar.set_message(model.name.clone());
+            let mut outcome = process(model, ctx);
+            if let Err(f) = appender.append(&outcome.line) {
+                outcome.ok = false;
+                outcome.line.error.get_or_insert_with(|| message(&f));
+            }
+            let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
+            log(bar, done, total, &outcome.line);
+            if !outcome.ok {
+                failures
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+                    .push((i, outcome.line.error.clone().unwrap_or_default()));
+            }
+            bar.inc(1);
+        }
+    };
+    std::thread::scope(|s| {
+        for _ in 1..jobs.min(todo.len()) {
+            s.spawn(work);
+        }
+        work();
+    });
+    let mut failures = failures
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    failures.sort_by_key(|f| f.0);
+    (failures, elsewhere.into_inner())
 }
 
 /// Means over a group of summary lines.
