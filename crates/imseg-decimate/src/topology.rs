@@ -10,14 +10,8 @@ use rayon::prelude::*;
 
 use crate::DecimateError;
 
-/// Vertex-to-face incidence in compressed rows, faces ascending: the mesh crate's
-/// ([`imseg_halfedge::topology::vertex_faces`]).
-pub(crate) use imseg_halfedge::topology::VertexFaces;
-
-/// The incidence of `n_vertices` vertices. Triangles must be in range.
-pub(crate) fn vertex_faces(n_vertices: usize, triangles: &[[u32; 3]]) -> VertexFaces {
-    imseg_halfedge::topology::vertex_faces(n_vertices, triangles)
-}
+/// Vertex-to-face incidence in compressed rows, faces ascending: the mesh crate's.
+pub(crate) use imseg_halfedge::topology::{VertexFaces, vertex_faces};
 
 /// `t` rotated so that `v` comes first: `(v, next, prev)` in the triangle's orientation.
 #[inline]

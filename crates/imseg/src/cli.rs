@@ -463,7 +463,7 @@ pub struct SegmentationArgs {
     #[arg(long, value_enum, default_value_t = EmbeddingArg::Paper)]
     pub embedding: EmbeddingArg,
     /// Residual tolerance of the full-resolution refinement.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = imseg_segment::options::SegmentOptions::default().tol)]
     pub tol: f64,
 }
 

@@ -102,7 +102,7 @@ pub fn segmentation_flags(seg: &SegmentationArgs) -> String {
     if seg.embedding == EmbeddingArg::Scaled {
         out.push_str(" --embedding scaled");
     }
-    if seg.tol != 1e-6 {
+    if seg.tol != SegmentOptions::default().tol {
         out.push_str(&format!(" --tol {:e}", seg.tol));
     }
     out
