@@ -27,6 +27,18 @@ pub enum Decimator {
 }
 
 impl Decimator {
+    /// Every decimator, in the order the command line lists them.
+    pub const ALL: [Decimator; 2] = [Decimator::Qem, Decimator::Meshopt];
+
+    /// The decimator's name on the command line, in reports and in the Python bindings.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Decimator::Qem => "qem",
+            Decimator::Meshopt => "meshopt",
+        }
+    }
+
     /// Whether this build can run the decimator: [`Decimator::Qem`] always,
     /// [`Decimator::Meshopt`] only with the `meshopt` feature.
     ///
@@ -40,6 +52,28 @@ impl Decimator {
             }
             Decimator::Qem | Decimator::Meshopt => Ok(()),
         }
+    }
+}
+
+/// `--decimator qem|meshopt` (the `clap` feature).
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for Decimator {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            Decimator::Qem => {
+                "Our Garland–Heckbert quadric edge collapse with the link condition and quality \
+                 checks"
+            }
+            Decimator::Meshopt => {
+                "meshoptimizer's simplifier; the prolongation is built by the same projection \
+                 (needs the `meshopt` cargo feature, on by default)"
+            }
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
     }
 }
 

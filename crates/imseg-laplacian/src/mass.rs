@@ -25,6 +25,38 @@ pub enum MassKind {
     Barycentric,
 }
 
+impl MassKind {
+    /// Every kind, in the order the command line lists them.
+    pub const ALL: [MassKind; 2] = [MassKind::Voronoi, MassKind::Barycentric];
+
+    /// The kind's name on the command line, in reports and in the Python bindings.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            MassKind::Voronoi => "voronoi",
+            MassKind::Barycentric => "barycentric",
+        }
+    }
+}
+
+/// `--mass voronoi|barycentric` (the `clap` feature).
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for MassKind {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            MassKind::Voronoi => {
+                "Mixed Voronoi areas (Meyer et al. 2003), as libigl's MASSMATRIX_TYPE_VORONOI"
+            }
+            MassKind::Barycentric => "Barycentric lumped areas (area / 3 per corner)",
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
+    }
+}
+
 /// The lumped mass matrix `M` as its diagonal, with the default [`LaplacianConfig`].
 ///
 /// * Returns `#V` entries `M_ii > 0`, in units of area (length²): `M` scales by `s²` under a

@@ -11,7 +11,6 @@ use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::options::SegmentOptions;
 use imseg_segment::pipeline::Method;
-use imseg_segment::report::{mass_name, method_name, operator_name};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyInt, PyString};
@@ -42,46 +41,34 @@ fn choice<T: Copy>(obj: &Bound<'_, PyAny>, name: &str, table: &[(&str, T)]) -> P
         })
 }
 
-const METHODS: [(&str, Method); 2] = [("parts", Method::Parts), ("kmeans", Method::KMeans)];
-const MASSES: [(&str, MassKind); 2] = [
-    ("voronoi", MassKind::Voronoi),
-    ("barycentric", MassKind::Barycentric),
-];
-const DECIMATORS: [(&str, Decimator); 2] =
-    [("qem", Decimator::Qem), ("meshopt", Decimator::Meshopt)];
-const OPERATORS: [(&str, Operator); 3] = [
-    ("generalized", Operator::Generalized),
-    ("paper", Operator::Paper),
-    ("combinatorial", Operator::Combinatorial),
-];
-const EMBEDDINGS: [(&str, EmbeddingKind); 2] = [
-    ("paper", EmbeddingKind::Paper),
-    ("scaled", EmbeddingKind::Scaled),
-];
+/// A choice's values by their library names (the command line's).
+fn named<T: Copy, const N: usize>(
+    all: [T; N],
+    name: fn(T) -> &'static str,
+) -> [(&'static str, T); N] {
+    all.map(|v| (name(v), v))
+}
 
 /// The gap rules by their command-line names; `"default"` is the library's default rule.
 fn gap_rules() -> [(&'static str, GapRule); 3] {
-    [
-        ("default", GapRule::default()),
-        ("absolute", GapRule::Absolute),
-        ("relative", GapRule::Relative),
-    ]
+    // Every rule of `NAMED` has a name.
+    named(GapRule::NAMED, |r| r.name().unwrap_or("default"))
 }
 
 /// `method=`.
 pub fn method(obj: &Bound<'_, PyAny>) -> PyResult<Method> {
-    choice(obj, "method", &METHODS)
+    choice(obj, "method", &named(Method::ALL, Method::name))
 }
 
 /// `mass=`.
 pub fn mass(obj: &Bound<'_, PyAny>) -> PyResult<MassKind> {
-    choice(obj, "mass", &MASSES)
+    choice(obj, "mass", &named(MassKind::ALL, MassKind::name))
 }
 
 /// `decimator=`, refused when this build lacks it (`"meshopt"` without the `meshopt`
 /// feature).
 pub fn decimator(obj: &Bound<'_, PyAny>) -> PyResult<Decimator> {
-    let d = choice(obj, "decimator", &DECIMATORS)?;
+    let d = choice(obj, "decimator", &named(Decimator::ALL, Decimator::name))?;
     d.check_available()
         .map_err(|e| PyValueError::new_err(format!("decimator=\"meshopt\": {e}")))?;
     Ok(d)
@@ -89,12 +76,16 @@ pub fn decimator(obj: &Bound<'_, PyAny>) -> PyResult<Decimator> {
 
 /// `operator=`.
 pub fn operator(obj: &Bound<'_, PyAny>) -> PyResult<Operator> {
-    choice(obj, "operator", &OPERATORS)
+    choice(obj, "operator", &named(Operator::ALL, Operator::name))
 }
 
 /// `embedding=`.
 pub fn embedding(obj: &Bound<'_, PyAny>) -> PyResult<EmbeddingKind> {
-    choice(obj, "embedding", &EMBEDDINGS)
+    choice(
+        obj,
+        "embedding",
+        &named(EmbeddingKind::ALL, EmbeddingKind::name),
+    )
 }
 
 /// `gap_rule=`.
@@ -130,13 +121,6 @@ pub fn clean_config(weld: bool, reject_non_manifold: bool) -> CleanConfig {
     config
 }
 
-fn name_of<T: PartialEq>(table: &[(&'static str, T)], value: &T) -> &'static str {
-    table
-        .iter()
-        .find(|(_, v)| v == value)
-        .map_or("?", |(n, _)| n)
-}
-
 /// The library's defaults of every keyword, by its Python name (what the signatures say;
 /// the tests compare them).
 #[pyfunction]
@@ -152,26 +136,26 @@ pub fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             KChoice::Fixed(k) => k.into_pyobject(py)?.into_any(),
         },
     )?;
-    d.set_item("method", method_name(o.method.method))?;
+    d.set_item("method", o.method.method.name())?;
     d.set_item("paper", o.method.paper)?;
     d.set_item("prolongated_band", o.method.prolongated_band)?;
     d.set_item("hierarchy", o.hierarchy)?;
     d.set_item("band", o.band.band)?;
-    d.set_item("mass", mass_name(o.band.mass))?;
+    d.set_item("mass", o.band.mass.name())?;
     d.set_item("proxy", o.band.proxy)?;
     d.set_item("proxy_threshold", o.band.proxy_threshold)?;
     d.set_item("full", o.band.full)?;
-    d.set_item("decimator", name_of(&DECIMATORS, &o.band.decimator))?;
+    d.set_item("decimator", o.band.decimator.name())?;
     d.set_item("proxy_tol", o.band.proxy_tol)?;
-    d.set_item("gap_rule", name_of(&gap_rules(), &o.gap_rule))?;
-    d.set_item("embedding", name_of(&EMBEDDINGS, &o.embedding))?;
+    d.set_item("gap_rule", o.gap_rule.name().unwrap_or("?"))?;
+    d.set_item("embedding", o.embedding.name())?;
     d.set_item("tol", o.tol)?;
     d.set_item("weld", clean.weld_exact)?;
     d.set_item(
         "reject_non_manifold",
         clean.non_manifold == NonManifoldPolicy::Reject,
     )?;
-    d.set_item("operator", operator_name(Operator::default()))?;
+    d.set_item("operator", Operator::default().name())?;
     d.set_item("component_split", true)?;
     Ok(d)
 }

@@ -130,6 +130,23 @@ impl UpAxis {
     }
 }
 
+/// `--up x|y|z` (the `clap` feature).
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for UpAxis {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[UpAxis::X, UpAxis::Y, UpAxis::Z]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let (name, help) = match self {
+            UpAxis::X => ("x", "+x up"),
+            UpAxis::Y => ("y", "+y up (most OBJ files)"),
+            UpAxis::Z => ("z", "+z up (the Princeton benchmark's models)"),
+        };
+        Some(clap::builder::PossibleValue::new(name).help(help))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -27,6 +27,48 @@ pub enum Operator {
     Combinatorial,
 }
 
+impl Operator {
+    /// Every operator, in the order the command line lists them.
+    pub const ALL: [Operator; 3] = [
+        Operator::Generalized,
+        Operator::Paper,
+        Operator::Combinatorial,
+    ];
+
+    /// The operator's name on the command line, in reports and in the Python bindings.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Operator::Generalized => "generalized",
+            Operator::Paper => "paper",
+            Operator::Combinatorial => "combinatorial",
+        }
+    }
+}
+
+/// `--operator generalized|paper|combinatorial` (the `clap` feature).
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for Operator {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            Operator::Generalized => {
+                "The generalized problem L x = λ M x (cotangent stiffness, lumped mass). The pipeline's"
+            }
+            Operator::Paper => {
+                "The paper's symmetrized 0.5 (M⁻¹L + (M⁻¹L)ᵀ), an approximation kept for reproduction"
+            }
+            Operator::Combinatorial => {
+                "The combinatorial graph Laplacian D − A (the paper's Figure 2 comparison)"
+            }
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
+    }
+}
+
 /// Options of [`compute_band`].
 ///
 /// `Default`: 40 eigenvalues, mixed-Voronoi mass, the generalized operator, a 2000-vertex QEM

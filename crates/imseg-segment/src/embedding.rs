@@ -18,6 +18,38 @@ pub enum EmbeddingKind {
     Scaled,
 }
 
+impl EmbeddingKind {
+    /// Every embedding, in the order the command line lists them.
+    pub const ALL: [EmbeddingKind; 2] = [EmbeddingKind::Paper, EmbeddingKind::Scaled];
+
+    /// The embedding's name on the command line, in reports and in the Python bindings.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            EmbeddingKind::Paper => "paper",
+            EmbeddingKind::Scaled => "scaled",
+        }
+    }
+}
+
+/// `--embedding paper|scaled` (the `clap` feature).
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for EmbeddingKind {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            EmbeddingKind::Paper => {
+                "The paper's: vertex i ↦ (y₁(i), …, y_k(i)) with M-orthonormal eigenvectors"
+            }
+            EmbeddingKind::Scaled => "Drop the constant eigenvector and divide each other by √λ",
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
+    }
+}
+
 /// Builds the `n × d` row-major embedding from the first `k` columns of `vectors`
 /// (`n × p` column-major, `p ≥ k`, ascending `values`).
 ///

@@ -98,7 +98,49 @@ pub enum GapRule {
 impl Default for GapRule {
     /// `Weyl { exponent: 0.75 }` (see there for why and what was measured).
     fn default() -> Self {
-        GapRule::Weyl { exponent: 0.75 }
+        GapRule::DEFAULT
+    }
+}
+
+impl GapRule {
+    /// The default rule, `Weyl { exponent: 0.75 }`.
+    pub const DEFAULT: GapRule = GapRule::Weyl { exponent: 0.75 };
+
+    /// The rules with a name, in the order the command line lists them: the default, the
+    /// paper's absolute gap and the relative gap.
+    pub const NAMED: [GapRule; 3] = [GapRule::DEFAULT, GapRule::Absolute, GapRule::Relative];
+
+    /// The rule's name on the command line and in the Python bindings (`default`, `absolute`,
+    /// `relative`); `None` for a rule built with other parameters.
+    #[must_use]
+    pub fn name(self) -> Option<&'static str> {
+        match self {
+            GapRule::Absolute => Some("absolute"),
+            GapRule::Relative => Some("relative"),
+            rule if rule == GapRule::DEFAULT => Some("default"),
+            GapRule::Weyl { .. } | GapRule::LocalSpacing { .. } => None,
+        }
+    }
+}
+
+/// `--gap-rule default|absolute|relative` (the `clap` feature); the parameterized rules are
+/// reachable from the library only.
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for GapRule {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::NAMED
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            GapRule::Absolute => "The paper's literal rule: the largest absolute gap λ_k − λ_{k−1}",
+            GapRule::Relative => {
+                "The largest relative gap (λ_k − λ_{k−1}) / λ_k with k ≥ 3 (the Python peer's \
+                 default)"
+            }
+            _ => "Our default ranking (documented in the imseg-segment README)",
+        };
+        Some(clap::builder::PossibleValue::new(self.name()?).help(help))
     }
 }
 

@@ -46,6 +46,43 @@ pub enum Method {
     KMeans,
 }
 
+impl Method {
+    /// Every method, in the order the command line lists them.
+    pub const ALL: [Method; 2] = [Method::Parts, Method::KMeans];
+
+    /// The method's name on the command line, in reports and in the Python bindings.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Parts => "parts",
+            Method::KMeans => "kmeans",
+        }
+    }
+}
+
+/// `--method parts|kmeans` (the `clap` feature).
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for Method {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            Method::Parts => {
+                "Over-segment the whole band's embedding, snap the boundaries to creases with a \
+                 graph cut, split into connected pieces and merge by crease cost; `-k auto` \
+                 reads k off the merges"
+            }
+            Method::KMeans => {
+                "k-means on the first k eigenvectors, then island merging; `-k auto` takes the \
+                 best spectral gap"
+            }
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
+    }
+}
+
 /// Options of [`segment`].
 ///
 /// `Default`: the paper's band settings (40 eigenvalues on a 2000-vertex proxy above 3000

@@ -198,9 +198,9 @@ impl<'a> SegmentReport<'a> {
             candidates: &r.candidates,
             chosen_k: r.chosen_k,
             method: if r.parts.is_some() {
-                method_name(Method::Parts)
+                Method::Parts.name()
             } else {
-                method_name(Method::KMeans)
+                Method::KMeans.name()
             },
             parts: r.parts.as_ref(),
             refinement: r.refinement.as_ref(),
@@ -300,8 +300,8 @@ impl<'a> SpectrumReport<'a> {
             file: mesh.file.as_deref(),
             vertices: mesh.vertices,
             faces: mesh.faces,
-            operator: operator_name(operator),
-            mass: mass_name(mass),
+            operator: operator.name(),
+            mass: mass.name(),
             solved_vertices: band.solved_vertices,
             proxy: band.proxy.as_ref().map(|d| ProxyReport {
                 vertices: d.positions.len(),
@@ -398,34 +398,6 @@ pub fn count_segments(labels: &[u32]) -> usize {
     sorted.sort_unstable();
     sorted.dedup();
     sorted.len()
-}
-
-/// The name of a method in reports and on the command line.
-#[must_use]
-pub fn method_name(m: Method) -> &'static str {
-    match m {
-        Method::Parts => "parts",
-        Method::KMeans => "kmeans",
-    }
-}
-
-/// The name of an operator in reports and on the command line.
-#[must_use]
-pub fn operator_name(o: Operator) -> &'static str {
-    match o {
-        Operator::Generalized => "generalized",
-        Operator::Paper => "paper",
-        Operator::Combinatorial => "combinatorial",
-    }
-}
-
-/// The name of a mass kind in reports and on the command line.
-#[must_use]
-pub fn mass_name(m: MassKind) -> &'static str {
-    match m {
-        MassKind::Voronoi => "voronoi",
-        MassKind::Barycentric => "barycentric",
-    }
 }
 
 fn gaps(values: &[f64]) -> Vec<f64> {

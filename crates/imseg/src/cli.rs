@@ -1,6 +1,14 @@
 //! Command-line arguments. Every flag named by an issue keeps exactly that name.
 
+use imseg_decimate::Decimator;
+use imseg_halfedge::io::Format;
+use imseg_laplacian::MassKind;
+use imseg_render::UpAxis;
 use imseg_segment::KChoice;
+use imseg_segment::band::Operator;
+use imseg_segment::embedding::EmbeddingKind;
+use imseg_segment::gaps::GapRule;
+use imseg_segment::pipeline::Method;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -120,24 +128,12 @@ pub struct BatchReportArgs {
     pub json: bool,
 }
 
-/// How the eigenvectors become segments.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum MethodArg {
-    /// Over-segment the whole band's embedding, snap the boundaries to creases with a graph
-    /// cut, split into connected pieces and merge by crease cost; `-k auto` reads k off the
-    /// merges.
-    Parts,
-    /// k-means on the first k eigenvectors, then island merging; `-k auto` takes the best
-    /// spectral gap.
-    Kmeans,
-}
-
 /// The segmentation method, shared by `segment` and `batch`.
 #[derive(Debug, Args, Clone)]
 pub struct MethodArgs {
     /// How the eigenvectors become segments.
-    #[arg(long, value_enum, default_value_t = MethodArg::Parts)]
-    pub method: MethodArg,
+    #[arg(long, value_enum, default_value_t = Method::Parts)]
+    pub method: Method,
     /// Reproduce the paper exactly: k-means on the first k eigenvectors, no snapping, no
     /// merging, no island merging (implies --method kmeans).
     #[arg(long)]
@@ -190,17 +186,6 @@ pub struct PartsArgs {
     pub index_map: Option<PathBuf>,
 }
 
-/// The axis drawn upwards in pictures.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum UpArg {
-    /// +x up.
-    X,
-    /// +y up (most OBJ files).
-    Y,
-    /// +z up (the Princeton benchmark's models).
-    Z,
-}
-
 /// Picture options shared by `render` and `segment --png`.
 #[derive(Debug, Args, Clone)]
 pub struct PictureArgs {
@@ -211,8 +196,8 @@ pub struct PictureArgs {
     #[arg(long, default_value_t = 1024)]
     pub size: u32,
     /// The model axis drawn upwards.
-    #[arg(long, value_enum, default_value_t = UpArg::Y)]
-    pub up: UpArg,
+    #[arg(long, value_enum, default_value_t = UpAxis::Y)]
+    pub up: UpAxis,
     /// Do not draw dark lines on segment boundaries.
     #[arg(long)]
     pub no_boundaries: bool,
@@ -234,20 +219,7 @@ pub struct RenderArgs {
     pub picture: PictureArgs,
     /// Read the mesh in this format whatever its name says; needed when the mesh is `-`.
     #[arg(long, value_enum)]
-    pub format: Option<FormatArg>,
-}
-
-/// A mesh file format, for `--format`.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum FormatArg {
-    /// Wavefront OBJ.
-    Obj,
-    /// Geomview OFF.
-    Off,
-    /// Stanford PLY (ASCII or binary).
-    Ply,
-    /// STL (binary or ASCII; its vertices are always welded by position).
-    Stl,
+    pub format: Option<Format>,
 }
 
 /// How the input is read and cleaned.
@@ -256,7 +228,7 @@ pub struct CleanArgs {
     /// Read the mesh in this format whatever its name says; needed when the mesh is `-`
     /// (standard input, gzip-compressed or not).
     #[arg(long, value_enum)]
-    pub format: Option<FormatArg>,
+    pub format: Option<Format>,
     /// Weld vertices with exactly equal coordinates before building the mesh.
     #[arg(long)]
     pub weld: bool,
@@ -277,57 +249,36 @@ pub struct InfoArgs {
     pub clean: CleanArgs,
 }
 
-/// Mass matrix choice.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum MassArg {
-    /// Mixed Voronoi areas (Meyer et al. 2003), as libigl's MASSMATRIX_TYPE_VORONOI.
-    Voronoi,
-    /// Barycentric lumped areas (area / 3 per corner).
-    Barycentric,
-}
-
-/// Operator choice.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum OperatorArg {
-    /// The generalized problem L x = λ M x (cotangent stiffness, lumped mass). The pipeline's.
-    Generalized,
-    /// The paper's symmetrized 0.5 (M⁻¹L + (M⁻¹L)ᵀ), an approximation kept for reproduction.
-    Paper,
-    /// The combinatorial graph Laplacian D − A (the paper's Figure 2 comparison).
-    Combinatorial,
-}
-
-/// Decimation backend.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum DecimatorArg {
-    /// Our Garland–Heckbert quadric edge collapse with the link condition and quality checks.
-    Qem,
-    /// meshoptimizer's simplifier; the prolongation is built by the same projection (needs the
-    /// `meshopt` cargo feature, on by default).
-    Meshopt,
-}
-
-/// Shared options of the band computation.
+/// The band's size, mass and resolution, shared by every command that computes a band
+/// (`spectrum`, `segment`, `batch` and the band study `band`).
 #[derive(Debug, Args, Clone)]
-pub struct BandOptions {
+pub struct BandBase {
     /// Number of eigenvalues in the band.
     #[arg(long, default_value_t = 40)]
     pub band: usize,
     /// Mass matrix.
-    #[arg(long, value_enum, default_value_t = MassArg::Voronoi)]
-    pub mass: MassArg,
+    #[arg(long, value_enum, default_value_t = MassKind::Voronoi)]
+    pub mass: MassKind,
+    /// Compute the band on the full-resolution mesh, never on a proxy (`band`: also at full
+    /// resolution, the reference the deviations are then taken from).
+    #[arg(long)]
+    pub full: bool,
+    /// Decimation backend for the proxy (`band`: for every level).
+    #[arg(long, value_enum, default_value_t = Decimator::Qem)]
+    pub decimator: Decimator,
+}
+
+/// Shared options of the band computation on a proxy.
+#[derive(Debug, Args, Clone)]
+pub struct BandOptions {
+    #[command(flatten)]
+    pub base: BandBase,
     /// Vertex count of the decimated proxy on which the band is computed.
     #[arg(long, default_value_t = 2000)]
     pub proxy: usize,
     /// Meshes with more vertices than this are decimated to the proxy (the paper uses 3000).
     #[arg(long, default_value_t = 3000)]
     pub proxy_threshold: usize,
-    /// Compute the band on the full-resolution mesh, never on a proxy.
-    #[arg(long)]
-    pub full: bool,
-    /// Decimation backend for the proxy.
-    #[arg(long, value_enum, default_value_t = DecimatorArg::Qem)]
-    pub decimator: DecimatorArg,
     /// Residual tolerance of the band's eigen-solve on the proxy (on the mesh itself the
     /// solver's 1e-10 applies). The proxy's pairs only rank gaps and seed the refinement;
     /// 1e-10 reproduces the strict solve of earlier versions.
@@ -343,8 +294,8 @@ pub struct SpectrumArgs {
     #[command(flatten)]
     pub band: BandOptions,
     /// Which operator's spectrum.
-    #[arg(long, value_enum, default_value_t = OperatorArg::Generalized)]
-    pub operator: OperatorArg,
+    #[arg(long, value_enum, default_value_t = Operator::Generalized)]
+    pub operator: Operator,
     /// Print one JSON object on stdout instead of the human report.
     #[arg(long)]
     pub json: bool,
@@ -363,18 +314,8 @@ pub struct BandArgs {
     /// Decimation levels (vertex counts), comma separated.
     #[arg(long, value_delimiter = ',', default_value = "1000,2000,3000,4000")]
     pub levels: Vec<usize>,
-    /// Number of eigenvalues in the band.
-    #[arg(long, default_value_t = 40)]
-    pub band: usize,
-    /// Mass matrix.
-    #[arg(long, value_enum, default_value_t = MassArg::Voronoi)]
-    pub mass: MassArg,
-    /// Also compute the band at full resolution; deviations are then taken from it.
-    #[arg(long)]
-    pub full: bool,
-    /// Decimation backend.
-    #[arg(long, value_enum, default_value_t = DecimatorArg::Qem)]
-    pub decimator: DecimatorArg,
+    #[command(flatten)]
+    pub base: BandBase,
     /// Write the table (level, index, eigenvalue, relative deviation) as CSV.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -386,26 +327,6 @@ pub struct BandArgs {
     pub json: bool,
     #[command(flatten)]
     pub clean: CleanArgs,
-}
-
-/// Gap ranking rule for choosing k.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum GapRuleArg {
-    /// Our default ranking (documented in the imseg-segment README).
-    Default,
-    /// The paper's literal rule: the largest absolute gap λ_k − λ_{k−1}.
-    Absolute,
-    /// The largest relative gap (λ_k − λ_{k−1}) / λ_k with k ≥ 3 (the Python peer's default).
-    Relative,
-}
-
-/// Embedding choice.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
-pub enum EmbeddingArg {
-    /// The paper's: vertex i ↦ (y₁(i), …, y_k(i)) with M-orthonormal eigenvectors.
-    Paper,
-    /// Drop the constant eigenvector and divide each other by √λ.
-    Scaled,
 }
 
 /// `imseg segment`.
@@ -457,11 +378,11 @@ pub struct SegmentArgs {
 #[derive(Debug, Args)]
 pub struct SegmentationArgs {
     /// Gap ranking rule for -k auto and --hierarchy.
-    #[arg(long, value_enum, default_value_t = GapRuleArg::Default)]
-    pub gap_rule: GapRuleArg,
+    #[arg(long, value_enum, default_value_t = GapRule::DEFAULT)]
+    pub gap_rule: GapRule,
     /// Embedding of the vertices.
-    #[arg(long, value_enum, default_value_t = EmbeddingArg::Paper)]
-    pub embedding: EmbeddingArg,
+    #[arg(long, value_enum, default_value_t = EmbeddingKind::Paper)]
+    pub embedding: EmbeddingKind,
     /// Residual tolerance of the full-resolution refinement.
     #[arg(long, default_value_t = imseg_segment::options::SegmentOptions::default().tol)]
     pub tol: f64,

@@ -8,7 +8,7 @@ use imseg_halfedge::{
     CleanConfig, CleanReport, HalfedgeMesh, ManifoldMesh, NonManifoldPolicy, TriangleSoup,
 };
 
-use crate::cli::{CleanArgs, FormatArg};
+use crate::cli::CleanArgs;
 use crate::failure::{Classify, CmdResult, Failure, input};
 
 /// A mesh ready for the pipeline: the validated mesh and what cleaning did (including the maps
@@ -47,12 +47,7 @@ pub fn clean_config(args: &CleanArgs) -> CleanConfig {
 /// Reads and cleans `path`. Every failure is an input error naming the file.
 pub fn load(path: &Path, args: &CleanArgs) -> CmdResult<Loaded> {
     let shown = path.display();
-    let format = args.format.map(|f| match f {
-        FormatArg::Obj => Format::Obj,
-        FormatArg::Off => Format::Off,
-        FormatArg::Ply => Format::Ply,
-        FormatArg::Stl => Format::Stl,
-    });
+    let format = args.format;
     let file = if path == Path::new("-") {
         let Some(format) = format else {
             return Err(input(

@@ -14,7 +14,7 @@ use imseg_halfedge::io::{
 };
 use imseg_halfedge::parts::{Part, split_parts, vertex_labels};
 use imseg_render::label_colors;
-use serde_json::json;
+use serde::Serialize;
 
 use crate::cli::PartsFormat;
 use crate::failure::{Classify, CmdResult, input};
@@ -160,39 +160,47 @@ impl PartsOutputs {
                 })?;
                 files[i] = Some(path);
             }
-            let summary = json!({
-                "mesh": mesh_path.display().to_string(),
-                "format": extension(format),
-                // What the parts carry of the input besides positions. They are cut from the
-                // mesh as read, so cleaning and welding (which only the solve sees) change none
-                // of it.
-                "attributes": {
-                    "texture_coordinates": attributes.as_ref().is_some_and(|a| !a.0.uvs.is_empty()),
-                    "normals": attributes.as_ref().is_some_and(|a| !a.0.normals.is_empty()),
-                    "materials": attributes.as_ref().map_or(Vec::new(), |a| a.0.materials.clone()),
-                    "material_libraries": attributes.as_ref().map_or(Vec::new(), |a| a.1.clone()),
-                    "vertex_colors": ply.as_ref().is_some_and(|p| p.colors.is_some()),
-                    "from": "the mesh as read (cleaning and welding do not touch them)",
+            let summary = PartsSummary {
+                mesh: mesh_path.display().to_string(),
+                format: extension(format),
+                attributes: CarriedAttributes {
+                    texture_coordinates: attributes.as_ref().is_some_and(|a| !a.0.uvs.is_empty()),
+                    normals: attributes.as_ref().is_some_and(|a| !a.0.normals.is_empty()),
+                    materials: attributes.as_ref().map_or(Vec::new(), |a| a.0.materials.clone()),
+                    material_libraries: attributes.as_ref().map_or(Vec::new(), |a| a.1.clone()),
+                    vertex_colors: ply.as_ref().is_some_and(|p| p.colors.is_some()),
+                    from: "the mesh as read (cleaning and welding do not touch them)",
                 },
-                "parts": parts.iter().zip(&files).map(|(p, f)| part_json(p, f.as_deref())).collect::<Vec<_>>(),
-            });
+                parts: parts
+                    .iter()
+                    .zip(&files)
+                    .map(|(p, f)| PartEntry::new(p, f.as_deref()))
+                    .collect(),
+            };
             let path = dir.join(format!("{stem}.parts.json"));
             guard.check(&path)?;
-            let text = serde_json::to_string_pretty(&summary)
+            let text = serde_json::to_value(&summary)
+                .and_then(|v| serde_json::to_string_pretty(&v))
                 .runtime_err("cannot encode the parts summary")?;
             guard.write(&path, |w| w.write_all(text.as_bytes()))?;
         }
-        let map = json!({
-            "mesh": mesh_path.display().to_string(),
-            "faces": input.triangles.len(),
-            "vertices": input.positions.len(),
-            "parts": parts.iter().zip(&files).map(|(part, f)| json!({
-                "label": part.label,
-                "file": f.as_ref().map(|f| f.display().to_string()),
-                "face_origin": part.face_origin,
-                "vertex_origin": part.vertex_origin,
-            })).collect::<Vec<_>>(),
-        });
+        let map = IndexMap {
+            mesh: mesh_path.display().to_string(),
+            faces: input.triangles.len(),
+            vertices: input.positions.len(),
+            parts: parts
+                .iter()
+                .zip(&files)
+                .map(|(part, f)| PartOrigin {
+                    label: part.label,
+                    file: f.as_ref().map(|f| f.display().to_string()),
+                    face_origin: &part.face_origin,
+                    vertex_origin: &part.vertex_origin,
+                })
+                .collect(),
+        };
+        // Through a `Value`, whose keys are sorted: the files' bytes stay as they were.
+        let map = serde_json::to_value(&map).runtime_err("cannot encode the index map")?;
         if let Some(p) = &self.index_map {
             let text = serde_json::to_string(&map).runtime_err("cannot encode the index map")?;
             guard.write(p, |w| w.write_all(text.as_bytes()))?;
@@ -311,18 +319,70 @@ fn corner_attributes(a: &PlyAttributes, input: &TriangleSoup) -> ObjAttributes {
     }
 }
 
+/// `<stem>.parts.json`: the parts' files and what they carry of the input.
+#[derive(Serialize)]
+struct PartsSummary {
+    mesh: String,
+    format: &'static str,
+    attributes: CarriedAttributes,
+    parts: Vec<PartEntry>,
+}
+
+/// What the parts carry of the input besides positions. They are cut from the mesh as read,
+/// so cleaning and welding (which only the solve sees) change none of it.
+#[derive(Serialize)]
+struct CarriedAttributes {
+    texture_coordinates: bool,
+    normals: bool,
+    materials: Vec<String>,
+    material_libraries: Vec<String>,
+    vertex_colors: bool,
+    from: &'static str,
+}
+
 /// One part in the summary: label, counts, area, bounding box and file.
-fn part_json(p: &Part, file: Option<&Path>) -> serde_json::Value {
-    let s = p.stats();
-    json!({
-        "label": p.label,
-        "faces": s.faces,
-        "vertices": s.vertices,
-        "area": s.area,
-        "bbox_min": s.min,
-        "bbox_max": s.max,
-        "file": file.map(|f| f.display().to_string()),
-    })
+#[derive(Serialize)]
+struct PartEntry {
+    label: u32,
+    faces: usize,
+    vertices: usize,
+    area: f64,
+    bbox_min: [f64; 3],
+    bbox_max: [f64; 3],
+    file: Option<String>,
+}
+
+impl PartEntry {
+    fn new(p: &Part, file: Option<&Path>) -> Self {
+        let s = p.stats();
+        PartEntry {
+            label: p.label,
+            faces: s.faces,
+            vertices: s.vertices,
+            area: s.area,
+            bbox_min: s.min,
+            bbox_max: s.max,
+            file: file.map(|f| f.display().to_string()),
+        }
+    }
+}
+
+/// `--index-map` (and `index_map` in `--json`): the way back from every part to the input.
+#[derive(Serialize)]
+struct IndexMap<'a> {
+    mesh: String,
+    faces: usize,
+    vertices: usize,
+    parts: Vec<PartOrigin<'a>>,
+}
+
+/// A part's file and the input face and vertex of each of its faces and vertices.
+#[derive(Serialize)]
+struct PartOrigin<'a> {
+    label: u32,
+    file: Option<String>,
+    face_origin: &'a [u32],
+    vertex_origin: &'a [u32],
 }
 
 /// Writes one part: PLY with its colour, a `face_id` property (its faces' input indices) and

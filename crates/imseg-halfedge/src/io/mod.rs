@@ -97,6 +97,27 @@ impl Format {
     }
 }
 
+/// `--format obj|off|ply|stl` (the `clap` feature).
+#[cfg(feature = "clap")]
+impl clap::ValueEnum for Format {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[Format::Obj, Format::Off, Format::Ply, Format::Stl]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let (name, help) = match self {
+            Format::Obj => ("obj", "Wavefront OBJ"),
+            Format::Off => ("off", "Geomview OFF"),
+            Format::Ply => ("ply", "Stanford PLY (ASCII or binary)"),
+            Format::Stl => (
+                "stl",
+                "STL (binary or ASCII; its vertices are always welded by position)",
+            ),
+        };
+        Some(clap::builder::PossibleValue::new(name).help(help))
+    }
+}
+
 /// Whether the file name ends in `.gz` (case-insensitive).
 fn is_gz(path: &Path) -> bool {
     path.file_name()

@@ -6,13 +6,14 @@ use std::time::Instant;
 use imseg_decimate::{DecimateConfig, decimate_levels_triangles};
 use imseg_halfedge::ManifoldMesh;
 use imseg_render::{StudyLevel, band_study_panels, plot_svg};
+use imseg_segment::BandConfig;
 use imseg_segment::band::band_on_mesh;
 use imseg_segment::band_study::{BandStudy, SolvedLevel};
 use imseg_segment::timing::Timings;
-use serde_json::json;
+use serde::Serialize;
 
 use crate::cli::BandArgs;
-use crate::commands::options::{decimator, mass};
+use crate::commands::options::base_options;
 use crate::commands::{file_name, pipeline_failure, print_json, print_text};
 use crate::failure::{Classify, CmdResult, Failure, input};
 use crate::load::load;
@@ -26,9 +27,8 @@ pub fn run(args: &BandArgs) -> CmdResult {
     for p in [&args.csv, &args.plot].into_iter().flatten() {
         guard.check(p)?;
     }
-    if args.band == 0 {
-        return Err(input("--band must be at least 1"));
-    }
+    // Checked by the library before the mesh is read (`--band 0`, a decimator this build lacks).
+    let band_config = base_options(&args.base)?.config().map_err(input)?;
     let targets = level_targets(&args.levels)?;
     let loaded = load(&args.mesh, &args.clean)?;
     let n = loaded.mesh.n_vertices();
@@ -37,18 +37,30 @@ pub fn run(args: &BandArgs) -> CmdResult {
             "level {t} is not below the mesh's {n} vertices: every level must decimate"
         )));
     }
-    let study = solve_levels(args, &loaded.mesh, &targets)?;
+    let study = solve_levels(args, &band_config, &loaded.mesh, &targets)?;
     write_files(args, &guard, &study)?;
     guard.commit()?;
     if args.json {
-        let mut report = serde_json::to_value(&study).runtime_err("cannot encode the report")?;
-        report["file"] = json!(args.mesh.display().to_string());
-        report["vertices"] = json!(n);
-        report["faces"] = json!(loaded.mesh.n_faces());
-        print_json(&report)
+        let report = StudyReport {
+            file: args.mesh.display().to_string(),
+            vertices: n,
+            faces: loaded.mesh.n_faces(),
+            study: &study,
+        };
+        print_json(&serde_json::to_value(report).runtime_err("cannot encode the report")?)
     } else {
         print_text(&human(args, n, &study))
     }
+}
+
+/// `imseg band --json`: the library's study with the mesh it was run on.
+#[derive(Serialize)]
+struct StudyReport<'a> {
+    file: String,
+    vertices: usize,
+    faces: usize,
+    #[serde(flatten)]
+    study: &'a BandStudy,
 }
 
 /// The levels' vertex counts, largest first, each once.
@@ -64,13 +76,15 @@ fn level_targets(levels: &[usize]) -> CmdResult<Vec<usize>> {
 
 /// Decimates to every level and solves each band (the mesh itself first with `--full`),
 /// showing progress between them.
-fn solve_levels(args: &BandArgs, mesh: &ManifoldMesh, targets: &[usize]) -> CmdResult<BandStudy> {
+fn solve_levels(
+    args: &BandArgs,
+    band_config: &BandConfig,
+    mesh: &ManifoldMesh,
+    targets: &[usize],
+) -> CmdResult<BandStudy> {
     let n = mesh.n_vertices();
-    let mut band_config = imseg_segment::BandConfig::default();
-    band_config.n_eigen = args.band;
-    band_config.mass = mass(args.mass);
     let mut dc = DecimateConfig::default();
-    dc.decimator = decimator(args.decimator)?;
+    dc.decimator = band_config.decimator;
 
     let t = Instant::now();
     let decimations = {
@@ -87,12 +101,12 @@ fn solve_levels(args: &BandArgs, mesh: &ManifoldMesh, targets: &[usize]) -> CmdR
 
     let solve = |positions: &[[f64; 3]], triangles: &[[u32; 3]]| {
         let t = Instant::now();
-        band_on_mesh(positions, triangles, &band_config, &mut Timings::default())
+        band_on_mesh(positions, triangles, band_config, &mut Timings::default())
             .map(|pairs| (pairs.eigenvalues, t.elapsed().as_secs_f64()))
             .map_err(|e| pipeline_failure(e, &args.mesh))
     };
     let mut levels = Vec::new();
-    if args.full {
+    if args.base.full {
         let _stage = progress::stage(format!("band at full resolution ({n} vertices)"));
         let (eigenvalues, seconds) = solve(mesh.positions(), mesh.triangles())?;
         levels.push(SolvedLevel {

@@ -707,9 +707,8 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     if args.jobs == 0 {
         return Err(input("--jobs must be at least 1"));
     }
-    if args.band.band == 0 {
-        return Err(input("--band must be at least 1"));
-    }
+    // The options are checked (by the library) before any folder is read or made.
+    let ctx = context(args)?;
     let all = discover(&args.dir)?;
     let models: Vec<Model> = all
         .iter()
@@ -720,7 +719,6 @@ pub fn run(args: &BatchArgs) -> CmdResult {
     std::fs::create_dir_all(&args.out)
         .input_err(format!("cannot create folder {}", args.out.display()))?;
     let _shard_lock = lock_shard(&args.out, shard, shards)?;
-    let ctx = context(args)?;
     let summary_path = args.out.join(SUMMARY);
     let appender = Appender::open(summary_path.clone())?;
     let bar = progress_bar(models.len());
@@ -778,12 +776,12 @@ fn context(args: &BatchArgs) -> CmdResult<Context> {
         settings: format!(
             "-k {} --band {} --mass {:?} --proxy {} --proxy-threshold {}{} --decimator {:?}{}{}{}",
             args.k.name(),
-            b.band,
-            b.mass,
+            b.base.band,
+            b.base.mass,
             b.proxy,
             b.proxy_threshold,
-            if b.full { " --full" } else { "" },
-            b.decimator,
+            if b.base.full { " --full" } else { "" },
+            b.base.decimator,
             crate::commands::options::method_flags(&args.method),
             crate::commands::options::segmentation_flags(&args.segmentation),
             if args.no_component_split {

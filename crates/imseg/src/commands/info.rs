@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use imseg_halfedge::{HalfedgeMesh, geometry};
-use serde_json::json;
+use serde::Serialize;
 
 use crate::cli::InfoArgs;
 use crate::commands::{print_json, print_text};
@@ -38,35 +38,91 @@ pub fn summarize(l: &Loaded, mesh: &HalfedgeMesh) -> serde_json::Value {
     let area = scaled_area / s / s;
     let area_log10 = scaled_area.log10() - 2.0 * s.log10();
     let r = &l.report;
-    json!({
-        "file": l.path.display().to_string(),
-        "input": { "vertices": l.input_vertices, "faces": l.input_faces },
-        "vertices": mesh.n_vertices(),
-        "edges": mesh.n_edges(),
-        "faces": mesh.n_faces(),
-        "components": comps.n,
-        "boundary_loops": loops.len(),
-        "closed": mesh.is_closed(),
-        "euler_characteristic": chi,
-        "genus": genus,
-        "manifold_input": r.non_manifold_edges_split == 0 && r.non_manifold_vertices_split == 0,
-        "bounding_box": { "min": lo, "max": hi },
-        "bounding_box_diagonal": geometry::bbox_diagonal(positions),
-        "surface_area": area,
-        "surface_area_log10": area_log10,
-        "cleaning": {
-            "welded_vertices": r.welded_vertices,
-            "repeated_index_faces": r.repeated_index_faces,
-            "zero_area_faces": r.zero_area_faces,
-            "duplicate_faces": r.duplicate_faces,
-            "unreferenced_vertices": r.unreferenced_vertices,
-            "non_manifold_edges_split": r.non_manifold_edges_split,
-            "non_manifold_vertices_split": r.non_manifold_vertices_split,
-            "faces_flipped": r.faces_flipped,
-            "components_reversed": r.components_reversed,
-            "vertices_added": r.vertices_added,
+    let report = InfoReport {
+        file: l.path.display().to_string(),
+        input: Counts {
+            vertices: l.input_vertices,
+            faces: l.input_faces,
         },
-    })
+        vertices: mesh.n_vertices(),
+        edges: mesh.n_edges(),
+        faces: mesh.n_faces(),
+        components: comps.n,
+        boundary_loops: loops.len(),
+        closed: mesh.is_closed(),
+        euler_characteristic: chi,
+        genus,
+        manifold_input: r.non_manifold_edges_split == 0 && r.non_manifold_vertices_split == 0,
+        bounding_box: BoundingBox { min: lo, max: hi },
+        bounding_box_diagonal: geometry::bbox_diagonal(positions),
+        surface_area: area,
+        surface_area_log10: area_log10,
+        cleaning: Cleaning {
+            welded_vertices: r.welded_vertices,
+            repeated_index_faces: r.repeated_index_faces,
+            zero_area_faces: r.zero_area_faces,
+            duplicate_faces: r.duplicate_faces,
+            unreferenced_vertices: r.unreferenced_vertices,
+            non_manifold_edges_split: r.non_manifold_edges_split,
+            non_manifold_vertices_split: r.non_manifold_vertices_split,
+            faces_flipped: r.faces_flipped,
+            components_reversed: r.components_reversed,
+            vertices_added: r.vertices_added,
+        },
+    };
+    // Through a `Value`, whose keys are sorted: the field order of `--json` stays as it was.
+    serde_json::to_value(report).unwrap_or_default()
+}
+
+/// `imseg info --json`.
+#[derive(Serialize)]
+struct InfoReport {
+    file: String,
+    input: Counts,
+    vertices: usize,
+    edges: usize,
+    faces: usize,
+    components: usize,
+    boundary_loops: usize,
+    closed: bool,
+    /// Per connected component.
+    euler_characteristic: Vec<i64>,
+    /// Per connected component; `null` for an isolated vertex (2 − b − χ odd or negative).
+    genus: Vec<Option<u32>>,
+    manifold_input: bool,
+    bounding_box: BoundingBox,
+    bounding_box_diagonal: f64,
+    surface_area: f64,
+    surface_area_log10: f64,
+    cleaning: Cleaning,
+}
+
+/// The mesh as read, before cleaning.
+#[derive(Serialize)]
+struct Counts {
+    vertices: usize,
+    faces: usize,
+}
+
+#[derive(Serialize)]
+struct BoundingBox {
+    min: [f64; 3],
+    max: [f64; 3],
+}
+
+/// What cleaning repaired (the fields of [`imseg_halfedge::CleanReport`] a user acts on).
+#[derive(Serialize)]
+struct Cleaning {
+    welded_vertices: usize,
+    repeated_index_faces: usize,
+    zero_area_faces: usize,
+    duplicate_faces: usize,
+    unreferenced_vertices: usize,
+    non_manifold_edges_split: usize,
+    non_manifold_vertices_split: usize,
+    faces_flipped: usize,
+    components_reversed: usize,
+    vertices_added: usize,
 }
 
 fn human(s: &serde_json::Value) -> String {

@@ -1,64 +1,38 @@
 //! Translating command-line options into the library's configuration structs.
 
-use imseg_decimate::Decimator;
-use imseg_laplacian::MassKind;
 use imseg_segment::BandConfig;
-use imseg_segment::band::Operator;
 use imseg_segment::embedding::EmbeddingKind;
 use imseg_segment::gaps::GapRule;
 use imseg_segment::options::{MethodOptions, SegmentOptions};
 use imseg_segment::pipeline::Method;
 
-use crate::cli::{
-    BandOptions, DecimatorArg, EmbeddingArg, GapRuleArg, MassArg, MethodArg, MethodArgs,
-    OperatorArg, SegmentationArgs,
-};
+use crate::cli::{BandBase, BandOptions, MethodArgs, SegmentationArgs};
 use crate::failure::{Classify, CmdResult, input};
 
-/// The mass kind a flag names.
-pub fn mass(m: MassArg) -> MassKind {
-    match m {
-        MassArg::Voronoi => MassKind::Voronoi,
-        MassArg::Barycentric => MassKind::Barycentric,
-    }
-}
-
-/// The decimator a flag names, refused (an input error, exit code 2) when this build lacks it:
-/// `meshopt` without the `meshopt` feature.
-pub fn decimator(d: DecimatorArg) -> CmdResult<Decimator> {
-    let decimator = match d {
-        DecimatorArg::Qem => Decimator::Qem,
-        DecimatorArg::Meshopt => Decimator::Meshopt,
-    };
-    decimator
+/// The library's band options of the flags every band command shares, `--decimator meshopt`
+/// refused (an input error, exit code 2) when this build lacks it; the proxy's flags are
+/// [`band_options`]'.
+pub fn base_options(b: &BandBase) -> CmdResult<imseg_segment::options::BandOptions> {
+    b.decimator
         .check_available()
         .input_err("--decimator meshopt")?;
-    Ok(decimator)
-}
-
-/// The operator a flag names.
-pub fn operator(o: OperatorArg) -> Operator {
-    match o {
-        OperatorArg::Generalized => Operator::Generalized,
-        OperatorArg::Paper => Operator::Paper,
-        OperatorArg::Combinatorial => Operator::Combinatorial,
-    }
+    let mut o = imseg_segment::options::BandOptions::default();
+    o.band = b.band;
+    o.mass = b.mass;
+    o.full = b.full;
+    o.decimator = b.decimator;
+    Ok(o)
 }
 
 /// The library's band options of the shared band flags (`--decimator meshopt` refused when
 /// this build lacks it).
 pub fn band_options(b: &BandOptions) -> CmdResult<imseg_segment::options::BandOptions> {
-    let mut o = imseg_segment::options::BandOptions::default();
-    o.band = b.band;
-    o.mass = mass(b.mass);
+    let mut o = base_options(&b.base)?;
     o.proxy = b.proxy;
     o.proxy_threshold = b.proxy_threshold;
-    o.full = b.full;
-    o.decimator = decimator(b.decimator)?;
     o.proxy_tol = b.proxy_tol;
     Ok(o)
 }
-
 /// The band configuration of the shared band flags, checked by the library (the band holds at
 /// least one eigenvalue). Whether the proxy can hold the band depends on the mesh:
 /// [`check_proxy`].
@@ -76,15 +50,8 @@ pub fn segment_options(
     let mut o = SegmentOptions::default();
     o.band = band_options(band)?;
     o.method = method_options(method);
-    o.gap_rule = match seg.gap_rule {
-        GapRuleArg::Default => GapRule::default(),
-        GapRuleArg::Absolute => GapRule::Absolute,
-        GapRuleArg::Relative => GapRule::Relative,
-    };
-    o.embedding = match seg.embedding {
-        EmbeddingArg::Paper => EmbeddingKind::Paper,
-        EmbeddingArg::Scaled => EmbeddingKind::Scaled,
-    };
+    o.gap_rule = seg.gap_rule;
+    o.embedding = seg.embedding;
     o.tol = seg.tol;
     Ok(o)
 }
@@ -94,12 +61,14 @@ pub fn segment_options(
 #[must_use]
 pub fn segmentation_flags(seg: &SegmentationArgs) -> String {
     let mut out = String::new();
-    match seg.gap_rule {
-        GapRuleArg::Default => {}
-        GapRuleArg::Absolute => out.push_str(" --gap-rule absolute"),
-        GapRuleArg::Relative => out.push_str(" --gap-rule relative"),
+    if let Some(name) = seg
+        .gap_rule
+        .name()
+        .filter(|_| seg.gap_rule != GapRule::DEFAULT)
+    {
+        out.push_str(&format!(" --gap-rule {name}"));
     }
-    if seg.embedding == EmbeddingArg::Scaled {
+    if seg.embedding == EmbeddingKind::Scaled {
         out.push_str(" --embedding scaled");
     }
     if seg.tol != SegmentOptions::default().tol {
@@ -111,10 +80,7 @@ pub fn segmentation_flags(seg: &SegmentationArgs) -> String {
 /// The library's method options of the method flags.
 pub fn method_options(m: &MethodArgs) -> MethodOptions {
     let mut o = MethodOptions::default();
-    o.method = match m.method {
-        MethodArg::Parts => Method::Parts,
-        MethodArg::Kmeans => Method::KMeans,
-    };
+    o.method = m.method;
     o.paper = m.paper;
     o.prolongated_band = m.prolongated_band;
     o
@@ -126,7 +92,7 @@ pub fn method_flags(m: &MethodArgs) -> String {
     let mut out = String::new();
     if m.paper {
         out.push_str(" --paper");
-    } else if m.method == MethodArg::Kmeans {
+    } else if m.method == Method::KMeans {
         out.push_str(" --method kmeans");
     }
     if m.prolongated_band {

@@ -4,11 +4,9 @@ use std::io;
 use std::path::Path;
 
 use imseg_halfedge::TriangleSoup;
-use imseg_render::{
-    Image, MAX_SAMPLES, RenderOptions, UpAxis, label_colors, render, samples, write_png,
-};
+use imseg_render::{Image, MAX_SAMPLES, RenderOptions, label_colors, render, samples, write_png};
 
-use crate::cli::{CleanArgs, PictureArgs, RenderArgs, UpArg};
+use crate::cli::{CleanArgs, PictureArgs, RenderArgs};
 use crate::commands::eval::read_labels;
 use crate::failure::{Classify, CmdResult, input};
 use crate::load::load;
@@ -75,11 +73,7 @@ fn options(p: &PictureArgs) -> RenderOptions {
     o.height = p.size;
     o.views = p.views;
     o.boundary_lines = !p.no_boundaries;
-    o.up_axis = match p.up {
-        UpArg::X => UpAxis::X,
-        UpArg::Y => UpAxis::Y,
-        UpArg::Z => UpAxis::Z,
-    };
+    o.up_axis = p.up;
     o
 }
 

@@ -7,9 +7,9 @@ use imseg_segment::report::{MeshCounts, SpectrumReport};
 use imseg_segment::{Band, BandConfig, compute_band};
 
 use crate::cli::SpectrumArgs;
-use crate::commands::options::{band_config, check_proxy, operator};
+use crate::commands::options::{band_config, check_proxy};
 use crate::commands::{file_name, mesh_failure, print_json, print_text};
-use crate::failure::{Classify, CmdResult, input};
+use crate::failure::{Classify, CmdResult};
 use crate::load::load;
 use crate::output::Guard;
 use crate::progress;
@@ -20,12 +20,10 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     if let Some(p) = &args.plot {
         guard.check(p)?;
     }
-    if args.band.band == 0 {
-        return Err(input("--band must be at least 1"));
-    }
-    let loaded = load(&args.mesh, &args.clean)?;
+    // Checked by the library before the mesh is read.
     let mut config = band_config(&args.band)?;
-    config.operator = operator(args.operator);
+    config.operator = args.operator;
+    let loaded = load(&args.mesh, &args.clean)?;
     let n = loaded.mesh.n_vertices();
     check_proxy(&config, n)?;
     let message = if config.uses_proxy(n) {
