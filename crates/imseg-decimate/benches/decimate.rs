@@ -2,7 +2,9 @@
 //!
 //! Run: `cargo bench -p imseg-decimate --bench decimate` (release). Environment:
 //! `IMSEG_BENCH_MAX_VERTICES` (default 2,000,000) skips larger meshes, `IMSEG_BENCH_RUNS`
-//! (default 3) sets the repetitions per timing (the median is printed).
+//! (default 3) sets the repetitions per timing (the median is printed),
+//! `IMSEG_BENCH_MESHES` (comma-separated mesh files) benches those files instead of the
+//! built-in cases (`scripts/ratios.sh` uses it).
 //!
 //! Columns: `ours` = `decimate` with the QEM backend minus the time of `prolongation` on its
 //! result (the collapse alone, comparable with meshopt's call); `P` = that prolongation;
@@ -153,6 +155,19 @@ fn main() {
         "| mesh | #V | #V ours / meshopt | ours | P | meshopt | meshopt+P | ours/meshopt | H / RMS ours | H / RMS meshopt | rejected link / flip / quality |"
     );
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let cases = match std::env::var("IMSEG_BENCH_MESHES") {
+        Ok(files) => file_cases(&files),
+        Err(_) => builtin_cases(),
+    };
+    for (name, soup) in &cases {
+        if soup.positions.len() <= max_vertices {
+            bench(name, soup, runs);
+        }
+    }
+}
+
+/// Icospheres, the PSB armadillo and its Loop subdivisions.
+fn builtin_cases() -> Vec<(String, TriangleSoup)> {
     let mut cases: Vec<(String, TriangleSoup)> = Vec::new();
     for level in [5, 7, 8] {
         cases.push((format!("icosphere({level})"), generators::icosphere(level)));
@@ -175,9 +190,27 @@ fn main() {
         }
         Err(e) => eprintln!("skipping PSB 281 ({}): {e}", psb.display()),
     }
-    for (name, soup) in &cases {
-        if soup.positions.len() <= max_vertices {
-            bench(name, soup, runs);
+    cases
+}
+
+/// The meshes of `IMSEG_BENCH_MESHES`, cleaned; a file that fails is skipped with a message.
+fn file_cases(files: &str) -> Vec<(String, TriangleSoup)> {
+    let mut cases = Vec::new();
+    for file in files.split(',').filter(|f| !f.is_empty()) {
+        let soup = match imseg_halfedge::io::read_path(Path::new(file)) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("skipping {file}: {e}");
+                continue;
+            }
+        };
+        match clean(&soup, &CleanConfig::default()) {
+            Ok(c) => cases.push((
+                file.rsplit('/').next().unwrap_or(file).into(),
+                c.mesh.into_soup(),
+            )),
+            Err(e) => eprintln!("skipping {file}: {e}"),
         }
     }
+    cases
 }

@@ -166,7 +166,9 @@ impl PartsOutputs {
                 attributes: CarriedAttributes {
                     texture_coordinates: attributes.as_ref().is_some_and(|a| !a.0.uvs.is_empty()),
                     normals: attributes.as_ref().is_some_and(|a| !a.0.normals.is_empty()),
-                    materials: attributes.as_ref().map_or(Vec::new(), |a| a.0.materials.clone()),
+                    materials: attributes
+                        .as_ref()
+                        .map_or(Vec::new(), |a| a.0.materials.clone()),
                     material_libraries: attributes.as_ref().map_or(Vec::new(), |a| a.1.clone()),
                     vertex_colors: ply.as_ref().is_some_and(|p| p.colors.is_some()),
                     from: "the mesh as read (cleaning and welding do not touch them)",
