@@ -5,7 +5,6 @@ mod common;
 mod fuzz_corpus;
 #[path = "../../../fuzz/src/lib.rs"]
 mod fuzz_entries;
-mod hostile;
 mod pipeline;
 mod prolongation;
 mod spectra;

@@ -2,6 +2,6 @@
 
 mod data;
 mod halfedge;
+mod hostile;
 mod io;
-mod io_hostile;
 mod parts;
