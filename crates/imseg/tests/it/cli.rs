@@ -217,3 +217,32 @@ fn proxy_tol_sets_the_proxy_band_tolerance() {
     assert_eq!(code, 2);
     assert!(err.contains("--proxy-tol"), "{err}");
 }
+
+#[test]
+fn segment_is_byte_identical_across_runs_and_thread_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("torus.off");
+    std::fs::write(
+        &mesh,
+        imseg_tests::hostile::off_text(&imseg_halfedge::generators::torus(2.0, 0.6, 40, 16)),
+    )
+    .unwrap();
+    let mut outputs = Vec::new();
+    for (i, threads) in ["2", "1", "2"].into_iter().enumerate() {
+        let seg = dir.path().join(format!("run{i}.seg"));
+        let ply = dir.path().join(format!("run{i}.ply"));
+        let (code, _, err) = run(imseg()
+            .env("RAYON_NUM_THREADS", threads)
+            .arg("segment")
+            .arg(&mesh)
+            .args(["-k", "4", "--band", "12", "--seg"])
+            .arg(&seg)
+            .arg("--ply")
+            .arg(&ply));
+        assert_eq!(code, 0, "{err}");
+        outputs.push((std::fs::read(&seg).unwrap(), std::fs::read(&ply).unwrap()));
+    }
+    assert!(!outputs[0].0.is_empty());
+    assert_eq!(outputs[0], outputs[1], "1 thread vs 2 threads");
+    assert_eq!(outputs[0], outputs[2], "two runs on 2 threads");
+}

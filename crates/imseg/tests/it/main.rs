@@ -4,5 +4,4 @@ mod batch;
 mod cli;
 mod common;
 mod hostile;
-mod hostile_io;
 mod parts;
