@@ -17,9 +17,11 @@
 //!
 //! `cargo test negative_index` runs one concern in every layer.
 
+use std::ffi::OsStr;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
 
 use imseg_halfedge::io::ReadError::{
     self, BadFace, Binary, CountTooLarge, Header, IndexOutOfRange, Io, LineTooLong, NonFinite,
@@ -74,16 +76,14 @@ pub enum Library {
     /// The file reads; `clean` fails with this error.
     Clean(fn(&MeshError) -> bool),
     /// The file reads and cleans with exactly these repairs (`CleanReport` fields, by name,
-    /// as `imseg info --json` shows them under `cleaning`) into a mesh of `faces` faces and
-    /// `components` components of these genera.
+    /// as `imseg info --json` shows them under `cleaning`) into a mesh of `faces` faces in
+    /// one component per entry of `genus`, of that genus.
     Repaired {
         /// Repair counts by field name; the fields not named are 0.
         counts: &'static [(&'static str, usize)],
         /// Faces left.
         faces: usize,
-        /// Connected components of the clean mesh.
-        components: usize,
-        /// Genus of each component.
+        /// Genus of each connected component of the clean mesh.
         genus: &'static [u32],
     },
     /// The file reads and cleans; `segment` with [`Case::k`] and [`Case::band`] refuses the
@@ -208,11 +208,9 @@ impl Table {
         faces: usize,
         genus: &'static [u32],
     ) {
-        let components = genus.len();
         let library = Library::Repaired {
             counts,
             faces,
-            components,
             genus,
         };
         self.case(file, bytes, library, &[]);
@@ -750,6 +748,52 @@ fn replace_first(mut bytes: Vec<u8>, from: &[u8], to: &[u8]) -> Vec<u8> {
         .expect("the pattern occurs");
     bytes.splice(at..at + from.len(), to.iter().copied());
     bytes
+}
+
+// ---- the file system of the reproducers ------------------------------------------------------
+
+/// The names in `dir`, sorted.
+///
+/// # Panics
+/// When `dir` cannot be listed.
+#[must_use]
+pub fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("list the folder")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// Runs `program` (mkfifo, mknod, mount: what needs rights or a file system a test host may
+/// lack); false, with a note on stderr that the case `why` skips, when it fails.
+pub fn tool(program: &str, args: &[&dyn AsRef<OsStr>], why: &str) -> bool {
+    let ok = Command::new(program)
+        .args(args.iter().map(|a| a.as_ref()))
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !ok {
+        eprintln!("skipping {why}: `{program}` failed (needs root / a file system that allows it)");
+    }
+    ok
+}
+
+/// A FIFO at `path` (mkfifo(1)); false, with a note on stderr, where that fails.
+#[must_use]
+pub fn mkfifo(path: &Path) -> bool {
+    tool("mkfifo", &[&path], "the FIFO case")
+}
+
+/// A character device node `major,minor` at `path` (mknod(1)), usable for writing; false, with
+/// a note on stderr, where that is not possible (not root, or a file system without devices).
+#[must_use]
+pub fn mknod(path: &Path, major: u32, minor: u32) -> bool {
+    let (ma, mi) = (major.to_string(), minor.to_string());
+    let why = format!("the device case {}", path.display());
+    tool("mknod", &[&"-m666", &path, &"c", &ma, &mi], &why)
+        && std::fs::OpenOptions::new().write(true).open(path).is_ok()
 }
 
 #[cfg(test)]

@@ -18,7 +18,9 @@ use imseg_halfedge::{
     CleanConfig, CleanReport, FaceId, HalfedgeMesh, MeshError, NonManifoldPolicy, TriangleSoup,
     VertexId, clean, generators,
 };
-use imseg_tests::hostile::{self, Case, Library, REPAIRS, binary_ply, by_file, ply_header};
+use imseg_tests::hostile::{
+    self, Case, Library, REPAIRS, binary_ply, by_file, listing, mkfifo, mknod, ply_header,
+};
 use proptest::prelude::*;
 
 /// Records the largest single allocation request, so tests can assert that lying headers do
@@ -150,12 +152,7 @@ fn check(case: &Case) {
                 assert!(e.to_string().contains(f), "{file}: {e} lacks {f:?}");
             }
         }
-        Library::Repaired {
-            faces,
-            components,
-            genus,
-            ..
-        } => {
+        Library::Repaired { faces, genus, .. } => {
             let c = cleaned.unwrap_or_else(|e| panic!("{file}: {e}"));
             for name in REPAIRS {
                 assert_eq!(
@@ -167,7 +164,7 @@ fn check(case: &Case) {
             assert_eq!(c.mesh.triangles().len(), *faces, "{file}");
             let mesh = c.mesh.halfedge().unwrap();
             mesh.validate().unwrap();
-            assert_eq!(mesh.components().n, *components, "{file}");
+            assert_eq!(mesh.components().n, genus.len(), "{file}");
             let genus: Vec<Option<u32>> = genus.iter().map(|&g| Some(g)).collect();
             assert_eq!(mesh.genus(), genus, "{file}");
         }
@@ -540,19 +537,6 @@ fn the_file_face_count_counts_polygons_once() {
     assert_eq!((read.faces, read.soup.triangles.len()), (1, 2));
 }
 
-/// Makes a FIFO at `path` with mkfifo(1); false (with a note on stderr) where that fails.
-#[cfg(unix)]
-fn mkfifo(path: &Path) -> bool {
-    let ok = std::process::Command::new("mkfifo")
-        .arg(path)
-        .status()
-        .is_ok_and(|s| s.success());
-    if !ok {
-        eprintln!("skipping: mkfifo {} failed", path.display());
-    }
-    ok
-}
-
 #[cfg(unix)]
 #[test]
 fn a_fifo_is_streamed_not_size_checked() {
@@ -578,14 +562,7 @@ fn staged_outputs_appear_only_when_committed() {
     use imseg_halfedge::io::stage;
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a.txt"), dir.path().join("b.txt"));
-    let listing = || {
-        let mut n: Vec<String> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        n.sort();
-        n
-    };
+    let listing = || listing(dir.path());
     {
         let sa = stage(&a, |w| w.write_all(b"a")).unwrap();
         let _sb = stage(&b, |w| w.write_all(b"b")).unwrap();
@@ -652,26 +629,6 @@ fn a_symlink_is_followed_and_stays_a_link() {
         2,
         "no temporaries"
     );
-}
-
-/// Makes a character device node (`mknod -m666 PATH c MAJOR MINOR`); false with a note on
-/// stderr where that is not possible (not root, or a file system without device nodes).
-#[cfg(unix)]
-fn mknod(path: &Path, major: u32, minor: u32) -> bool {
-    let ok = std::process::Command::new("mknod")
-        .args(["-m666"])
-        .arg(path)
-        .args(["c", &major.to_string(), &minor.to_string()])
-        .status()
-        .is_ok_and(|s| s.success())
-        && std::fs::OpenOptions::new().write(true).open(path).is_ok();
-    if !ok {
-        eprintln!(
-            "skipping: cannot make the device node {} {major},{minor} (needs root and a file system that allows devices)",
-            path.display()
-        );
-    }
-    ok
 }
 
 #[cfg(unix)]

@@ -15,22 +15,15 @@ use crate::common;
 
 use common::{imseg, json, run};
 
+use std::ffi::OsStr;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use imseg_halfedge::generators;
-use imseg_tests::hostile::{self, Case, Library, REPAIRS, fan, off_text, three_spheres};
-
-/// The names in `dir`, sorted.
-fn listing(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("list")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
+use imseg_tests::hostile::{
+    self, Case, Library, REPAIRS, fan, listing, mkfifo, mknod, off_text, three_spheres, tool,
+};
 
 /// One case of the table at this layer. A repaired file: `imseg info --json` exits 0 and
 /// shows the repairs, faces, components and genera. Any other: `imseg segment` with --seg and
@@ -47,13 +40,7 @@ fn check(case: &Case) {
     } else {
         &[]
     };
-    if let Library::Repaired {
-        faces,
-        components,
-        genus,
-        ..
-    } = &case.library
-    {
+    if let Library::Repaired { faces, genus, .. } = &case.library {
         let (code, out, err) = run(imseg()
             .args(["info", "--json"])
             .args(clean_flags)
@@ -64,7 +51,7 @@ fn check(case: &Case) {
             assert_eq!(v["cleaning"][name], case.repair(name), "{file}: {name}");
         }
         assert_eq!(v["faces"], *faces, "{file}");
-        assert_eq!(v["components"], *components, "{file}");
+        assert_eq!(v["components"], genus.len(), "{file}");
         assert_eq!(v["genus"], serde_json::json!(genus), "{file}");
         let split =
             case.repair("non_manifold_edges_split") + case.repair("non_manifold_vertices_split");
@@ -323,45 +310,12 @@ fn folder_with_grid() -> (tempfile::TempDir, PathBuf) {
 }
 
 /// `imseg segment MESH -k 2 --band 6` with `extra` arguments.
-fn segment(mesh: &Path, extra: &[&std::ffi::OsStr]) -> (i32, String, String) {
+fn segment(mesh: &Path, extra: &[&dyn AsRef<OsStr>]) -> (i32, String, String) {
     run(imseg()
         .arg("segment")
         .arg(mesh)
         .args(["-k", "2", "--band", "6"])
-        .args(extra))
-}
-
-/// Runs a tool (mknod, mkfifo, mount); false with a note on stderr when it fails.
-fn tool(program: &str, args: &[&std::ffi::OsStr], why: &str) -> bool {
-    let ok = Command::new(program)
-        .args(args)
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if !ok {
-        eprintln!("skipping {why}: `{program}` failed (needs root / a file system that allows it)");
-    }
-    ok
-}
-
-/// A character device node `major,minor` at `path`, usable for writing.
-fn mknod(path: &Path, major: u32, minor: u32) -> bool {
-    let (ma, mi) = (major.to_string(), minor.to_string());
-    tool(
-        "mknod",
-        &[
-            "-m666".as_ref(),
-            path.as_os_str(),
-            "c".as_ref(),
-            ma.as_ref(),
-            mi.as_ref(),
-        ],
-        &format!("the device case {}", path.display()),
-    ) && std::fs::OpenOptions::new().write(true).open(path).is_ok()
-}
-
-fn mkfifo(path: &Path) -> bool {
-    tool("mkfifo", &[path.as_os_str()], "the FIFO case")
+        .args(extra.iter().map(|a| a.as_ref())))
 }
 
 fn is_char_device(path: &Path) -> bool {
@@ -378,7 +332,7 @@ fn a_full_device_as_output_fails_and_stays_a_device() {
     if !mknod(&full, 1, 7) {
         return;
     }
-    let (code, _, err) = segment(&mesh, &["--seg".as_ref(), full.as_os_str()]);
+    let (code, _, err) = segment(&mesh, &[&"--seg", &full]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("No space left on device"), "{err}");
     assert_eq!(err.matches("cannot write").count(), 1, "{err}");
@@ -391,7 +345,7 @@ fn a_null_device_fifo_and_symlink_as_outputs() {
     let (dir, mesh) = folder_with_grid();
     let null = dir.path().join("mynull");
     if mknod(&null, 1, 3) {
-        let (code, _, err) = segment(&mesh, &["--seg".as_ref(), null.as_os_str()]);
+        let (code, _, err) = segment(&mesh, &[&"--seg", &null]);
         assert_eq!(code, 0, "{err}");
         assert!(is_char_device(&null), "mynull was replaced");
     }
@@ -401,7 +355,7 @@ fn a_null_device_fifo_and_symlink_as_outputs() {
             let fifo = fifo.clone();
             std::thread::spawn(move || std::fs::read_to_string(fifo).expect("read the FIFO"))
         };
-        let (code, _, err) = segment(&mesh, &["--seg".as_ref(), fifo.as_os_str()]);
+        let (code, _, err) = segment(&mesh, &[&"--seg", &fifo]);
         assert_eq!(code, 0, "{err}");
         let labels = reader.join().expect("reader");
         assert_eq!(
@@ -418,7 +372,7 @@ fn a_null_device_fifo_and_symlink_as_outputs() {
     std::fs::write(&target, "old\n").unwrap();
     let link = dir.path().join("link.seg");
     std::os::unix::fs::symlink("real/g.seg", &link).unwrap();
-    let (code, _, err) = segment(&mesh, &["--seg".as_ref(), link.as_os_str()]);
+    let (code, _, err) = segment(&mesh, &[&"--seg", &link]);
     assert_eq!(code, 0, "{err}");
     assert!(
         std::fs::symlink_metadata(&link)
@@ -503,15 +457,7 @@ fn two_outputs_naming_one_file_are_refused() {
     let s = dir.path().join("s.out");
     let other = dir.path().join(".").join("s.out");
     for (a, b) in [(&s, &s), (&s, &other)] {
-        let (code, _, err) = segment(
-            &mesh,
-            &[
-                "--seg".as_ref(),
-                a.as_os_str(),
-                "--ply".as_ref(),
-                b.as_os_str(),
-            ],
-        );
+        let (code, _, err) = segment(&mesh, &[&"--seg", &a, &"--ply", &b]);
         assert_eq!(code, 2, "{err}");
         assert!(err.contains("refusing to write"), "{err}");
         assert!(!err.contains("band of"), "refused before any work: {err}");
@@ -537,7 +483,7 @@ fn a_folder_as_output_is_refused_before_the_solve_with_one_message() {
     let (dir, mesh) = folder_with_grid();
     let folder = dir.path().join("d");
     std::fs::create_dir(&folder).unwrap();
-    let (code, out, err) = segment(&mesh, &["--seg".as_ref(), folder.as_os_str()]);
+    let (code, out, err) = segment(&mesh, &[&"--seg", &folder]);
     assert_eq!(code, 2, "{err}");
     assert!(out.is_empty(), "no report: the solve did not run");
     assert_eq!(
@@ -555,15 +501,7 @@ fn when_one_output_fails_none_appears() {
     let full = dir.path().join("myfull");
     if mknod(&full, 1, 7) {
         let seg = dir.path().join("g.seg");
-        let (code, _, err) = segment(
-            &mesh,
-            &[
-                "--seg".as_ref(),
-                seg.as_os_str(),
-                "--ply".as_ref(),
-                full.as_os_str(),
-            ],
-        );
+        let (code, _, err) = segment(&mesh, &[&"--seg", &seg, &"--ply", &full]);
         assert_eq!(code, 1, "{err}");
         assert!(!seg.exists(), "g.seg appeared although the PLY failed");
         assert_eq!(listing(dir.path()), vec!["grid.obj", "myfull"]);
@@ -571,32 +509,14 @@ fn when_one_output_fails_none_appears() {
     // The reproducer: a 12 KB tmpfs that holds the labels but not the PLY.
     let small = dir.path().join("small");
     std::fs::create_dir(&small).unwrap();
-    if !tool(
-        "mount",
-        &[
-            "-t".as_ref(),
-            "tmpfs".as_ref(),
-            "-o".as_ref(),
-            "size=12k".as_ref(),
-            "tmpfs".as_ref(),
-            small.as_os_str(),
-        ],
-        "the 12 KB tmpfs case",
-    ) {
+    let mount: [&dyn AsRef<OsStr>; 6] = [&"-t", &"tmpfs", &"-o", &"size=12k", &"tmpfs", &small];
+    if !tool("mount", &mount, "the 12 KB tmpfs case") {
         return;
     }
     let big = dir.path().join("big.obj");
     std::fs::write(&big, grid(24, 1.0)).unwrap();
     let (seg, ply) = (small.join("g.seg"), small.join("g.ply"));
-    let (code, _, err) = segment(
-        &big,
-        &[
-            "--seg".as_ref(),
-            seg.as_os_str(),
-            "--ply".as_ref(),
-            ply.as_os_str(),
-        ],
-    );
+    let (code, _, err) = segment(&big, &[&"--seg", &seg, &"--ply", &ply]);
     let left = listing(&small);
     let _ = Command::new("umount").arg(&small).status();
     assert_eq!(code, 1, "{err}");
@@ -823,15 +743,7 @@ fn extreme_scales_segment_like_the_unit_grid() {
         let mesh = dir.path().join(format!("g{scale:e}.obj"));
         std::fs::write(&mesh, rectangle(10, 5, scale)).unwrap();
         let seg = dir.path().join(format!("g{scale:e}-{method}.seg"));
-        let (code, _, err) = segment(
-            &mesh,
-            &[
-                "--seg".as_ref(),
-                seg.as_os_str(),
-                "--method".as_ref(),
-                method.as_ref(),
-            ],
-        );
+        let (code, _, err) = segment(&mesh, &[&"--seg", &seg, &"--method", &method]);
         assert_eq!(code, 0, "scale {scale:e}: {err}");
         std::fs::read_to_string(seg).unwrap()
     };
@@ -930,17 +842,14 @@ fn out_of_range_labels_and_quad_counts() {
 #[test]
 fn an_unreachable_tolerance_warns_and_says_so_in_json() {
     let (_dir, mesh) = folder_with_grid();
-    let (code, out, err) = segment(
-        &mesh,
-        &["--json".as_ref(), "--tol".as_ref(), "1e-300".as_ref()],
-    );
+    let (code, out, err) = segment(&mesh, &[&"--json", &"--tol", &"1e-300"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(json(&out)["tolerance_met"], false);
     assert!(
         err.contains("warning: --tol 1e-300 was not reached"),
         "{err}"
     );
-    let (code, out, err) = segment(&mesh, &["--json".as_ref()]);
+    let (code, out, err) = segment(&mesh, &[&"--json"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(json(&out)["tolerance_met"], true);
     assert!(!err.contains("warning"), "{err}");
@@ -979,7 +888,7 @@ fn an_unwelded_soup_gets_the_weld_hint() {
     let (code, _, err) = segment(&mesh, &[]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("--weld joins them"), "{err}");
-    let (code, _, err) = segment(&mesh, &["--weld".as_ref()]);
+    let (code, _, err) = segment(&mesh, &[&"--weld"]);
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("--weld"), "welded: no hint: {err}");
 }
