@@ -8,6 +8,7 @@ use std::error::Error as StdError;
 use std::fmt::Write as _;
 
 use imseg_decimate::DecimateError;
+use imseg_eval::EvalError;
 use imseg_halfedge::MeshError;
 use imseg_halfedge::io::{ReadError, WriteError};
 use imseg_laplacian::LaplacianError;
@@ -122,6 +123,12 @@ impl From<MeshError> for Failure {
 
 impl From<SegmentError> for Failure {
     fn from(e: SegmentError) -> Self {
+        Failure::Input(chain(&e))
+    }
+}
+
+impl From<EvalError> for Failure {
+    fn from(e: EvalError) -> Self {
         Failure::Input(chain(&e))
     }
 }

@@ -1,6 +1,6 @@
 //! `evaluate`: the Princeton Segmentation Benchmark metrics of `imseg eval`.
 
-use imseg_segment::report::evaluation;
+use imseg_eval::evaluation;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 

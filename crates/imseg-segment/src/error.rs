@@ -3,8 +3,8 @@
 //! Every variant names the offending element (`v12`, `f3`, point 7, eigenvalue 4) so a failure
 //! can be traced back to the input without a debugger.
 
-/// Input failures of the segmentation building blocks (k-means, gaps, labels, matching,
-/// metrics). Numerical non-convergence is not an error here: k-means reports it in its result.
+/// Input failures of the segmentation building blocks (k-means, gaps, labels, the parts
+/// stages). Numerical non-convergence is not an error here: k-means reports it in its result.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SegmentError {
@@ -97,7 +97,4 @@ pub enum SegmentError {
         /// Index of the previous eigenvalue.
         prev_index: usize,
     },
-    /// The mesh has zero total area, so area-weighted metrics are undefined.
-    #[error("the mesh has zero total area")]
-    ZeroArea,
 }

@@ -17,9 +17,6 @@
 //! - [`gaps`]: candidate segment counts k from gaps in the Laplace–Beltrami spectrum.
 //! - [`labels`]: vertex → face labels, island merging, compact relabelling, mesh components
 //!   (imseg-halfedge's face adjacency and union-find).
-//! - [`matching`]: optimal one-to-one label matching (Hungarian algorithm) and agreement.
-//! - [`metrics`]: the Princeton Segmentation Benchmark metrics (Chen, Golovinskiy, Funkhouser
-//!   2009; imseg-halfedge's edge-face groups and face areas).
 //! - [`maxflow`]: minimum s–t cuts (Boykov–Kolmogorov) on a general graph.
 //! - [`embedding`]: the spectral embedding of eigenvectors given as slices.
 //! - [`band_study`]: the band of several decimation levels compared with the finest.
@@ -51,8 +48,6 @@ pub mod error;
 pub mod gaps;
 pub mod kmeans;
 pub mod labels;
-pub mod matching;
-pub mod metrics;
 
 pub mod band;
 pub mod band_study;

@@ -1,6 +1,6 @@
-//! The reports of a segmentation, a band and an evaluation as serializable structs: what the
-//! command line prints with `--json` (`segment`, `spectrum`, `eval`) and the Python bindings
-//! return as a dict, built in one place so that both say the same.
+//! The reports of a segmentation and of a band as serializable structs: what the command line
+//! prints with `--json` (`segment`, `spectrum`) and the Python bindings return as a dict, built
+//! in one place so that both say the same. (The report of an evaluation is imseg-eval's.)
 //!
 //! Serialized through `serde_json::to_value`, objects come out with their keys sorted (no
 //! `preserve_order`), which is the order the command line has always printed.
@@ -8,11 +8,8 @@
 use imseg_laplacian::MassKind;
 use serde::Serialize;
 
-use crate::SegmentError;
 use crate::band::{Band, Operator};
 use crate::gaps::{Candidate, GapRule, rank_gaps};
-use crate::labels::split_edge_connected;
-use crate::metrics::{Metrics, evaluate, evaluate_many};
 use crate::parts::PartsReport;
 use crate::pipeline::{Method, Segmentation};
 use crate::refine::RefineReport;
@@ -322,82 +319,6 @@ impl<'a> SpectrumReport<'a> {
             timings: stage_times(&band.timings),
         }
     }
-}
-
-/// The metrics against one ground truth in [`Evaluation`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct TruthScore {
-    /// The metrics of the prediction against this truth.
-    #[serde(flatten)]
-    pub metrics: Metrics,
-    /// Segments of the truth.
-    pub segments: usize,
-}
-
-/// The Princeton benchmark metrics of a prediction against several truths: `imseg eval
-/// --json` (less the file names).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Evaluation {
-    /// Faces of the mesh.
-    pub faces: usize,
-    /// Segments of the prediction as scored (after the component split, when done).
-    pub pred_segments: usize,
-    /// Whether each predicted segment was split into its face-connected pieces first.
-    pub component_split: bool,
-    /// The metrics against each truth, in the order given.
-    pub truths: Vec<TruthScore>,
-    /// Their mean (Cut Discrepancy over the truths where it is defined).
-    pub mean: Metrics,
-}
-
-/// Scores `pred` against every one of `truths` on the mesh as read (`positions`,
-/// `triangles`: labels are per face of the file, so no cleaning), splitting each predicted
-/// segment into its face-connected pieces first when `component_split` (the benchmark's
-/// preprocessing).
-///
-/// # Errors
-/// [`SegmentError`] when a label list does not have one label per face, `truths` is empty,
-/// or the mesh has a bad index or coordinate.
-pub fn evaluation(
-    positions: &[[f64; 3]],
-    triangles: &[[u32; 3]],
-    pred: &[u32],
-    truths: &[Vec<u32>],
-    component_split: bool,
-) -> Result<Evaluation, SegmentError> {
-    let split;
-    let pred = if component_split {
-        split = split_edge_connected(triangles, pred)?.0;
-        &split[..]
-    } else {
-        pred
-    };
-    let scores = truths
-        .iter()
-        .map(|t| {
-            Ok(TruthScore {
-                metrics: evaluate(positions, triangles, pred, t)?,
-                segments: count_segments(t),
-            })
-        })
-        .collect::<Result<Vec<_>, SegmentError>>()?;
-    let mean = evaluate_many(positions, triangles, pred, truths)?;
-    Ok(Evaluation {
-        faces: triangles.len(),
-        pred_segments: count_segments(pred),
-        component_split,
-        truths: scores,
-        mean,
-    })
-}
-
-/// The number of distinct labels.
-#[must_use]
-pub fn count_segments(labels: &[u32]) -> usize {
-    let mut sorted = labels.to_vec();
-    sorted.sort_unstable();
-    sorted.dedup();
-    sorted.len()
 }
 
 /// The name of a method in reports and on the command line.

@@ -6,6 +6,7 @@ mod fuzz_corpus;
 #[path = "../../../fuzz/src/lib.rs"]
 mod fuzz_entries;
 mod hostile;
+mod kmeans;
 mod pipeline;
 mod prolongation;
 mod spectra;

@@ -3,11 +3,11 @@
 
 use crate::common;
 
+use imseg_eval::matching::best_matching_agreement;
 use imseg_halfedge::HalfedgeMesh;
 use imseg_halfedge::ManifoldMesh;
 use imseg_lanczos::{LanczosConfig, Mass, lanczos};
 use imseg_laplacian::{MassKind, cotan_laplacian, mass_matrix};
-use imseg_segment::matching::best_matching_agreement;
 use imseg_segment::pipeline::Method;
 use imseg_segment::{KChoice, SegmentConfig, segment};
 

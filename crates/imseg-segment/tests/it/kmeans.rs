@@ -1,9 +1,9 @@
-//! k-means: recovery of planted clusters, the Lloyd fixed point, determinism across thread
-//! counts, weights, and input errors.
+//! k-means: the Lloyd fixed point, determinism across thread counts, weights, and input
+//! errors. (The recovery of planted clusters is scored by imseg-eval's label matching, so it
+//! lives with the cross-crate tests, `tests/tests/it/kmeans.rs`.)
 
 use imseg_segment::SegmentError;
 use imseg_segment::kmeans::{KMeansConfig, kmeans, kmeans_weighted};
-use imseg_segment::matching::best_matching_agreement;
 
 /// xorshift64*: a tiny seeded generator so tests need no extra dependency.
 struct Rng(u64);
@@ -30,23 +30,6 @@ fn blobs(centres: &[[f64; 3]], n_per: usize, spread: f64, seed: u64) -> (Vec<f64
         }
     }
     (pts, truth)
-}
-
-#[test]
-fn recovers_well_separated_blobs() {
-    let centres = [
-        [0.0, 0.0, 0.0],
-        [10.0, 0.0, 0.0],
-        [0.0, 10.0, 0.0],
-        [0.0, 0.0, 10.0],
-    ];
-    let (pts, truth) = blobs(&centres, 250, 1.0, 7);
-    let c = kmeans(&pts, 3, 4, &KMeansConfig::default()).unwrap();
-    assert!(c.converged);
-    assert_eq!(
-        best_matching_agreement(&c.labels, &truth, None).unwrap(),
-        1.0
-    );
 }
 
 /// Recomputes the means of the final partition and the inertia, and checks that every point is

@@ -3,4 +3,3 @@
 mod gaps;
 mod kmeans;
 mod labels;
-mod metrics;

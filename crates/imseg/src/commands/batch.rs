@@ -47,10 +47,10 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+use imseg_eval::metrics::{Metrics, evaluate, evaluate_many};
 use imseg_halfedge::TriangleSoup;
 use imseg_halfedge::io::{Format, write_seg};
 use imseg_segment::labels::split_edge_connected;
-use imseg_segment::metrics::{Metrics, evaluate, evaluate_many};
 use imseg_segment::{KChoice, SegmentConfig, Segmentation, input_face_labels, segment};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};

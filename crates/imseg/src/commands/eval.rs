@@ -4,21 +4,21 @@
 //! The labels refer to the faces of the mesh file *as read* (PSB `.seg` files have one line per
 //! face of the `.off`), so the metrics are computed on the uncleaned input soup: its face areas
 //! weight the Hamming distance, its edges carry the cut distances. The definitions and the
-//! benchmark's weighting are documented in `imseg_segment::metrics`; the scores against each
+//! benchmark's weighting are documented in `imseg_eval::metrics`; the scores against each
 //! truth and their mean (Cut Discrepancy averaged over the truths where it is defined) are
-//! `imseg_segment::report::evaluation`'s.
+//! `imseg_eval::evaluation`'s.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use imseg_eval::evaluation;
+use imseg_eval::metrics::Metrics;
 use imseg_halfedge::TriangleSoup;
-use imseg_segment::metrics::Metrics;
-use imseg_segment::report::evaluation;
 use serde_json::json;
 
 use crate::cli::EvalArgs;
 use crate::commands::{print_json, print_text};
-use crate::failure::{Classify, CmdResult, Failure, input};
+use crate::failure::{Classify, CmdResult, Failure};
 
 /// Runs `imseg eval`.
 pub fn run(args: &EvalArgs) -> CmdResult {
@@ -80,38 +80,18 @@ struct Row {
 }
 
 /// Reads a `.seg` file and checks it has one label per face of the mesh (an input error naming
-/// both files otherwise).
-///
-/// `triangles` is the mesh's triangle count as read, `file_faces` its face count in the file
-/// (smaller when it has polygons); the message names both when they differ.
+/// both files otherwise; `imseg_eval::truths::read_labels`).
 pub fn read_labels(
     path: &Path,
     mesh_path: &Path,
     triangles: usize,
     file_faces: usize,
 ) -> CmdResult<Vec<u32>> {
-    // Reader errors already start with the path.
-    let labels = imseg_halfedge::io::read_seg_path(path).map_err(|e| Failure::Input(e.into()))?;
-    if labels.len() != triangles {
-        let faces = if file_faces == triangles {
-            format!("{triangles} faces (one label per face of the file is needed)")
-        } else {
-            format!(
-                "{file_faces} faces in the file, {triangles} triangles once its polygons are \
-                 split (one label per triangle is needed)"
-            )
-        };
-        return Err(input(format!(
-            "{}: {} labels, but {} has {faces}",
-            path.display(),
-            labels.len(),
-            mesh_path.display(),
-        )));
-    }
-    Ok(labels)
+    imseg_eval::truths::read_labels(path, mesh_path, triangles, file_faces)
+        .map_err(|e| Failure::Input(e.into()))
 }
 
-pub use imseg_segment::report::count_segments;
+pub use imseg_eval::count_segments;
 
 /// The metrics as a JSON object with the field names of [`Metrics`] (Cut Discrepancy `null`
 /// when undefined).

@@ -53,7 +53,7 @@ use std::collections::BinaryHeap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::SegmentError;
+use crate::EvalError;
 use imseg_halfedge::geometry::face_areas;
 use imseg_halfedge::topology::{for_each_edge_group, sorted_edge_faces};
 
@@ -120,9 +120,9 @@ pub struct Metrics {
 /// `R3Mesh::AverageRadius`), in length units. 0 for a mesh of zero area.
 ///
 /// # Errors
-/// [`SegmentError::VertexOutOfRange`] for a bad index, [`SegmentError::NonFinite`] for a NaN/∞
+/// [`EvalError::VertexOutOfRange`] for a bad index, [`EvalError::NonFinite`] for a NaN/∞
 /// coordinate.
-pub fn average_radius(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<f64, SegmentError> {
+pub fn average_radius(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<f64, EvalError> {
     check_mesh(positions, triangles)?;
     Ok(average_radius_unchecked(
         positions,
@@ -166,12 +166,12 @@ fn average_radius_unchecked(positions: &[[f64; 3]], triangles: &[[u32; 3]], area
     dist / total
 }
 
-fn check_mesh(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), SegmentError> {
+fn check_mesh(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), EvalError> {
     if let Some(i) = positions
         .iter()
         .position(|p| p.iter().any(|x| !x.is_finite()))
     {
-        return Err(SegmentError::NonFinite {
+        return Err(EvalError::NonFinite {
             what: "positions",
             index: i,
         });
@@ -179,7 +179,7 @@ fn check_mesh(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), Segm
     for (f, t) in triangles.iter().enumerate() {
         for &v in t {
             if v as usize >= positions.len() {
-                return Err(SegmentError::VertexOutOfRange {
+                return Err(EvalError::VertexOutOfRange {
                     face: f,
                     vertex: v,
                     n_vertices: positions.len(),
@@ -194,9 +194,9 @@ fn check_labels(
     triangles: &[[u32; 3]],
     labels: &[u32],
     what: &'static str,
-) -> Result<(), SegmentError> {
+) -> Result<(), EvalError> {
     if labels.len() != triangles.len() {
-        return Err(SegmentError::LengthMismatch {
+        return Err(EvalError::LengthMismatch {
             what,
             expected: triangles.len(),
             actual: labels.len(),
@@ -213,7 +213,7 @@ fn check_labels(
 ///
 /// # Example
 /// ```
-/// use imseg_segment::metrics::evaluate;
+/// use imseg_eval::metrics::evaluate;
 /// // Two triangles of a unit square, split along the diagonal in the truth.
 /// let p = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
 /// let t = [[0, 1, 2], [0, 2, 3]];
@@ -231,7 +231,7 @@ pub fn evaluate(
     triangles: &[[u32; 3]],
     pred: &[u32],
     truth: &[u32],
-) -> Result<Metrics, SegmentError> {
+) -> Result<Metrics, EvalError> {
     evaluate_with(positions, triangles, pred, truth, &MetricsConfig::default())
 }
 
@@ -239,16 +239,16 @@ pub fn evaluate(
 /// for the definitions. Cost O(F log F + V log V).
 ///
 /// # Errors
-/// [`SegmentError::Empty`] (no faces), [`SegmentError::LengthMismatch`] (labels ≠ #F),
-/// [`SegmentError::VertexOutOfRange`], [`SegmentError::NonFinite`] (coordinates),
-/// [`SegmentError::ZeroArea`] (area weighting on a mesh of zero area).
+/// [`EvalError::Empty`] (no faces), [`EvalError::LengthMismatch`] (labels ≠ #F),
+/// [`EvalError::VertexOutOfRange`], [`EvalError::NonFinite`] (coordinates),
+/// [`EvalError::ZeroArea`] (area weighting on a mesh of zero area).
 pub fn evaluate_with(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
     pred: &[u32],
     truth: &[u32],
     config: &MetricsConfig,
-) -> Result<Metrics, SegmentError> {
+) -> Result<Metrics, EvalError> {
     let prep = Prepared::new(positions, triangles, config)?;
     check_labels(triangles, pred, "predicted face labels")?;
     let cut = prep.cut_field(pred);
@@ -260,13 +260,13 @@ pub fn evaluate_with(
 /// averaged over the truths where it is defined.
 ///
 /// # Errors
-/// [`SegmentError::Empty`] when `truths` is empty; otherwise as [`evaluate_with`].
+/// [`EvalError::Empty`] when `truths` is empty; otherwise as [`evaluate_with`].
 pub fn evaluate_many(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
     pred: &[u32],
     truths: &[Vec<u32>],
-) -> Result<Metrics, SegmentError> {
+) -> Result<Metrics, EvalError> {
     evaluate_many_with(
         positions,
         triangles,
@@ -287,9 +287,9 @@ pub fn evaluate_many_with(
     pred: &[u32],
     truths: &[Vec<u32>],
     config: &MetricsConfig,
-) -> Result<Metrics, SegmentError> {
+) -> Result<Metrics, EvalError> {
     if truths.is_empty() {
-        return Err(SegmentError::Empty {
+        return Err(EvalError::Empty {
             what: "ground truths",
         });
     }
@@ -336,16 +336,16 @@ impl<'a> Prepared<'a> {
         positions: &[[f64; 3]],
         triangles: &'a [[u32; 3]],
         config: &MetricsConfig,
-    ) -> Result<Self, SegmentError> {
+    ) -> Result<Self, EvalError> {
         if triangles.is_empty() {
-            return Err(SegmentError::Empty { what: "triangles" });
+            return Err(EvalError::Empty { what: "triangles" });
         }
         check_mesh(positions, triangles)?;
         let area = face_areas(positions, triangles);
         let total: f64 = area.iter().sum();
         let uses_area = config.weighting != MetricWeighting::FaceCount;
         if uses_area && total <= 0.0 {
-            return Err(SegmentError::ZeroArea);
+            return Err(EvalError::ZeroArea);
         }
         let edge_faces = sorted_edge_faces(triangles);
         let n_v = positions.len();
@@ -396,7 +396,7 @@ impl<'a> Prepared<'a> {
         pred: &[u32],
         pred_cut: &CutField,
         truth: &[u32],
-    ) -> Result<Metrics, SegmentError> {
+    ) -> Result<Metrics, EvalError> {
         check_labels(self.triangles, truth, "ground-truth face labels")?;
         let table = Contingency::new(pred, truth, &self.area);
         // (Rand Index, Hamming, consistency segment sizes, consistency face frequency).

@@ -10,7 +10,7 @@
 //! j in `b` is built in O(n log n), and the one-to-one matching of maximum total overlap is
 //! found on it in O(m³), m = max(#labels of a, #labels of b).
 
-use crate::SegmentError;
+use crate::EvalError;
 
 /// The optimal matching of the labels of `a` to the labels of `b`.
 #[derive(Debug, Clone, PartialEq)]
@@ -147,19 +147,19 @@ fn dense_labels(labels: &[u32]) -> (Vec<u32>, Vec<usize>) {
 /// agreement. `weights` (one per element, e.g. face areas) defaults to 1 per element.
 ///
 /// # Errors
-/// [`SegmentError::Empty`] for no elements, [`SegmentError::LengthMismatch`] when `b` or
-/// `weights` differ in length from `a`, [`SegmentError::InvalidWeight`] for a weight that is
-/// negative or not finite (zero is allowed), [`SegmentError::ZeroArea`] when all weights are 0.
+/// [`EvalError::Empty`] for no elements, [`EvalError::LengthMismatch`] when `b` or
+/// `weights` differ in length from `a`, [`EvalError::InvalidWeight`] for a weight that is
+/// negative or not finite (zero is allowed), [`EvalError::ZeroArea`] when all weights are 0.
 pub fn best_matching(
     a: &[u32],
     b: &[u32],
     weights: Option<&[f64]>,
-) -> Result<LabelMatching, SegmentError> {
+) -> Result<LabelMatching, EvalError> {
     if a.is_empty() {
-        return Err(SegmentError::Empty { what: "labels" });
+        return Err(EvalError::Empty { what: "labels" });
     }
     if b.len() != a.len() {
-        return Err(SegmentError::LengthMismatch {
+        return Err(EvalError::LengthMismatch {
             what: "second labeling",
             expected: a.len(),
             actual: b.len(),
@@ -167,14 +167,14 @@ pub fn best_matching(
     }
     if let Some(w) = weights {
         if w.len() != a.len() {
-            return Err(SegmentError::LengthMismatch {
+            return Err(EvalError::LengthMismatch {
                 what: "matching weights",
                 expected: a.len(),
                 actual: w.len(),
             });
         }
         if let Some(i) = w.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
-            return Err(SegmentError::InvalidWeight {
+            return Err(EvalError::InvalidWeight {
                 index: i,
                 value: w[i],
             });
@@ -191,7 +191,7 @@ pub fn best_matching(
         total += w;
     }
     if total <= 0.0 {
-        return Err(SegmentError::ZeroArea);
+        return Err(EvalError::ZeroArea);
     }
     let assignment = max_weight_assignment(&table, na, nb);
     let mut pairs = Vec::new();
@@ -219,7 +219,7 @@ pub fn best_matching(
 ///
 /// # Example
 /// ```
-/// use imseg_segment::matching::best_matching_agreement;
+/// use imseg_eval::matching::best_matching_agreement;
 /// // The same parts under other numbers agree fully; one moved element costs 1/4.
 /// assert_eq!(best_matching_agreement(&[0, 0, 1, 1], &[5, 5, 2, 2], None).unwrap(), 1.0);
 /// assert_eq!(best_matching_agreement(&[0, 0, 1, 1], &[5, 2, 2, 2], None).unwrap(), 0.75);
@@ -231,7 +231,7 @@ pub fn best_matching_agreement(
     a: &[u32],
     b: &[u32],
     weights: Option<&[f64]>,
-) -> Result<f64, SegmentError> {
+) -> Result<f64, EvalError> {
     best_matching(a, b, weights).map(|m| m.agreement)
 }
 

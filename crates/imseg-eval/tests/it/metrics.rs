@@ -2,9 +2,9 @@
 //! (zero for identical segmentations, symmetry, LCE ≤ GCE), random labels, and invariants on a
 //! real PSB mesh when `../shared/data` is present.
 
-use imseg_segment::SegmentError;
-use imseg_segment::matching::{best_matching, best_matching_agreement, max_weight_assignment};
-use imseg_segment::metrics::{
+use imseg_eval::EvalError;
+use imseg_eval::matching::{best_matching, best_matching_agreement, max_weight_assignment};
+use imseg_eval::metrics::{
     CutAverage, MetricWeighting, Metrics, MetricsConfig, average_radius, evaluate, evaluate_many,
     evaluate_with,
 };
@@ -215,12 +215,12 @@ fn many_truths_are_averaged() {
     // The one-segment truth has no cut: CD averages over the truth where it is defined.
     assert_eq!(b.cut_discrepancy, None);
     assert_eq!(m.cut_discrepancy, a.cut_discrepancy);
-    assert_eq!(
+    assert!(matches!(
         evaluate_many(&p, &t, &pred, &[]).unwrap_err(),
-        SegmentError::Empty {
+        EvalError::Empty {
             what: "ground truths"
         }
-    );
+    ));
 }
 
 #[test]
@@ -228,7 +228,7 @@ fn metric_input_errors() {
     let (p, t) = strip(2.0);
     assert!(matches!(
         evaluate(&p, &t, &[0; 3], &[0; 4]).unwrap_err(),
-        SegmentError::LengthMismatch {
+        EvalError::LengthMismatch {
             expected: 4,
             actual: 3,
             ..
@@ -236,17 +236,17 @@ fn metric_input_errors() {
     ));
     assert!(matches!(
         evaluate(&p, &[[0, 1, 9]], &[0], &[0]).unwrap_err(),
-        SegmentError::VertexOutOfRange {
+        EvalError::VertexOutOfRange {
             face: 0,
             vertex: 9,
             ..
         }
     ));
     let flat = vec![[0.0; 3]; 3];
-    assert_eq!(
+    assert!(matches!(
         evaluate(&flat, &[[0, 1, 2]], &[0], &[0]).unwrap_err(),
-        SegmentError::ZeroArea
-    );
+        EvalError::ZeroArea
+    ));
 }
 
 // ----------------------------------------------------------------------------- matching
@@ -303,16 +303,16 @@ fn assignment_of_a_rectangular_matrix() {
 fn matching_input_errors() {
     assert!(matches!(
         best_matching(&[0, 1], &[0], None).unwrap_err(),
-        SegmentError::LengthMismatch { .. }
+        EvalError::LengthMismatch { .. }
     ));
     assert!(matches!(
         best_matching(&[0, 1], &[0, 1], Some(&[1.0, -1.0])).unwrap_err(),
-        SegmentError::InvalidWeight { index: 1, .. }
+        EvalError::InvalidWeight { index: 1, .. }
     ));
-    assert_eq!(
+    assert!(matches!(
         best_matching(&[], &[], None).unwrap_err(),
-        SegmentError::Empty { what: "labels" }
-    );
+        EvalError::Empty { what: "labels" }
+    ));
 }
 
 // ----------------------------------------------------------------------------- real data

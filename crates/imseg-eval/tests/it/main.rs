@@ -1,0 +1,3 @@
+//! The crate's integration tests, one module per concern, linked as one test binary.
+
+mod metrics;
