@@ -1,5 +1,6 @@
 //! Command-line arguments. Every flag named by an issue keeps exactly that name.
 
+use imseg_eval::KRule;
 use imseg_segment::KChoice;
 use std::path::PathBuf;
 
@@ -471,44 +472,4 @@ pub struct SegmentationArgs {
 fn parse_k(s: &str) -> Result<KChoice, String> {
     s.parse()
         .map_err(|e: imseg_segment::PipelineError| e.to_string())
-}
-
-/// How `batch` chooses k per model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum KRule {
-    /// `-k auto`.
-    Auto,
-    /// The benchmark's ByModel count of the model's ground truths.
-    FromGt,
-    /// The same k for every model.
-    Fixed(usize),
-}
-
-impl KRule {
-    /// `auto`, `from-gt` or a positive number.
-    ///
-    /// # Errors
-    /// A message naming the value.
-    pub fn parse(s: &str) -> Result<Self, String> {
-        match s {
-            "auto" => Ok(Self::Auto),
-            "from-gt" => Ok(Self::FromGt),
-            _ => match s.parse::<usize>() {
-                Ok(k) if k >= 1 => Ok(Self::Fixed(k)),
-                _ => Err(format!(
-                    "-k takes `auto`, `from-gt` or a positive number, not `{s}`"
-                )),
-            },
-        }
-    }
-
-    /// The value as typed.
-    #[must_use]
-    pub fn name(self) -> String {
-        match self {
-            Self::Auto => "auto".into(),
-            Self::FromGt => "from-gt".into(),
-            Self::Fixed(k) => k.to_string(),
-        }
-    }
 }

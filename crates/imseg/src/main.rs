@@ -8,7 +8,6 @@ mod cli;
 mod commands;
 mod failure;
 mod load;
-mod lock;
 mod output;
 mod parts_out;
 mod progress;

@@ -115,6 +115,13 @@ impl Guard {
         Ok(())
     }
 
+    /// The outputs written so far, not yet in place, for a caller that commits them with its
+    /// own (a batch puts a model's `--parts` files in place between its `.seg` and its
+    /// `.json`).
+    pub fn into_staged(self) -> Vec<Staged> {
+        self.staged.into_inner()
+    }
+
     /// Puts every output written so far in place: destinations that are not regular files
     /// first (written through; they cannot be taken back), then the renames. On the first
     /// failure the remaining temporary files are removed.

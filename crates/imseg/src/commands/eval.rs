@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 use imseg_eval::evaluation;
 use imseg_eval::metrics::Metrics;
+use imseg_eval::table::{METRIC_TITLES, cell, metric_values};
 use imseg_halfedge::TriangleSoup;
 use serde_json::json;
 
@@ -91,47 +92,6 @@ pub fn read_labels(
         .map_err(|e| Failure::Input(e.into()))
 }
 
-pub use imseg_eval::count_segments;
-
-/// The metrics as a JSON object with the field names of [`Metrics`] (Cut Discrepancy `null`
-/// when undefined).
-pub fn metrics_json(m: &Metrics) -> serde_json::Value {
-    json!({
-        "rand_index_error": m.rand_index_error,
-        "hamming": m.hamming,
-        "hamming_rm": m.hamming_rm,
-        "hamming_rf": m.hamming_rf,
-        "gce": m.gce,
-        "lce": m.lce,
-        "cut_discrepancy": m.cut_discrepancy,
-    })
-}
-
-/// The seven metric values in table order; Cut Discrepancy NaN when undefined.
-fn values(m: &Metrics) -> [f64; 7] {
-    [
-        m.rand_index_error,
-        m.hamming,
-        m.hamming_rm,
-        m.hamming_rf,
-        m.gce,
-        m.lce,
-        m.cut_discrepancy.unwrap_or(f64::NAN),
-    ]
-}
-
-/// Column titles of the metric tables (shared with `batch-report`).
-pub const METRIC_TITLES: [&str; 7] = ["1-RI", "Hamming", "Rm", "Rf", "GCE", "LCE", "CD"];
-
-/// One metric value in a table cell: four decimals, `-` when undefined.
-pub fn cell(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.4}")
-    } else {
-        "-".to_string()
-    }
-}
-
 fn human(
     args: &EvalArgs,
     mesh: &TriangleSoup,
@@ -164,13 +124,13 @@ fn human(
     out.push('\n');
     for (name, r) in names.iter().zip(rows) {
         let _ = write!(out, "{name:<width$} {:>5}", r.segments);
-        for x in values(&r.metrics) {
+        for x in metric_values(&r.metrics) {
             let _ = write!(out, " {:>8}", cell(x));
         }
         out.push('\n');
     }
     let _ = write!(out, "{:<width$} {:>5}", "mean", "");
-    for x in values(mean) {
+    for x in metric_values(mean) {
         let _ = write!(out, " {:>8}", cell(x));
     }
     out.push('\n');

@@ -1,5 +1,7 @@
 //! Lock files: a file created exclusively (`O_EXCL`) that holds the pid of its holder and is
-//! removed when the holder's [`Lock`] is dropped.
+//! removed when the holder's [`Lock`] is dropped. A batch takes one per shard of an output
+//! folder and one per model it segments, so that processes sharing a folder never run the same
+//! shard, nor segment the same model.
 //!
 //! A lock left by a process that is gone (killed with `SIGKILL`, a crashed machine) is stale:
 //! on Linux the holder's pid is looked up in `/proc`, and a lock whose holder does not run is
@@ -11,13 +13,13 @@ use std::path::{Path, PathBuf};
 
 /// A held lock file; released (removed) on drop.
 #[derive(Debug)]
-pub struct Lock {
+pub(crate) struct Lock {
     path: PathBuf,
 }
 
 /// Why a lock could not be taken.
 #[derive(Debug)]
-pub enum Refused {
+pub(crate) enum Refused {
     /// Another running process holds it (its pid, when readable).
     Held(Option<u32>),
     /// The lock file could not be created or read.
@@ -26,7 +28,7 @@ pub enum Refused {
 
 impl Lock {
     /// Takes the lock file `path`, taking over a stale one.
-    pub fn acquire(path: &Path) -> Result<Self, Refused> {
+    pub(crate) fn acquire(path: &Path) -> Result<Self, Refused> {
         // Two rounds: the second after removing a stale lock (another process may win it).
         for _ in 0..2 {
             match OpenOptions::new().write(true).create_new(true).open(path) {
