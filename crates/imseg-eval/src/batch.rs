@@ -1,28 +1,4 @@
-//! The batch engine: segment and score every model of a list into an output folder,
-//! resumably, on worker threads, with any number of processes sharing the folder.
-//!
-//! In stages, each a call, so that a front end can put its own checks between them (the
-//! command line parses its segmentation flags after taking the folder):
-//!
-//! 1. [`crate::discover`] the models of a folder, and [`Shard::select`] this process's share;
-//! 2. [`Batch::open`] the output folder: create it and take the shard's lock file, so that two
-//!    processes never run the same shard into one folder (different shards may, as a cluster
-//!    job array does);
-//! 3. [`Batch::plan`]: skip the models done earlier with the same [`BatchOptions::settings`],
-//!    restore their summary lines if lost, refuse a folder made with other settings
-//!    ([`crate::resume`](crate::resume) has the rules);
-//! 4. [`Plan::run`]: `jobs` threads claim the remaining models one at a time (a lock file per
-//!    model, `OUT/.<name>.lock`, so that no two processes ever segment the same model,
-//!    whatever shards they were given), process each (read, segment, score, write the
-//!    outputs; [`crate::Model`]'s failure is recorded, never fatal) and append its summary
-//!    line as soon as it is done.
-//!
-//! Each model's result depends neither on the order nor on the number of jobs or processes:
-//! with one job the summary lines come in list order, with more in completion order, and
-//! [`crate::merge`] deduplicates and sorts them, so its report is the same either way.
-//! [`run_batch`] does all four stages in one call.
-//!
-//! The engine prints nothing: it tells a [`Progress`] what happens.
+//! The batch engine ([`Batch`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -34,7 +10,7 @@ use crate::EvalError;
 use crate::discover::{Model, discover};
 use crate::k_rule::KRule;
 use crate::lock::{Lock, Refused};
-use crate::model::process;
+use crate::model::{chain, process};
 use crate::outputs::ExtraOutputs;
 use crate::resume::{finished_line, scan};
 use crate::shard::Shard;
@@ -98,7 +74,29 @@ pub struct Quiet;
 impl Progress for Quiet {}
 
 /// An output folder this process runs one shard into, held for the batch (its shard lock is
-/// released on drop).
+/// released on drop): the engine that segments and scores every model of a list into the
+/// folder, resumably, on worker threads, with any number of processes sharing it.
+///
+/// In stages, each a call, so that a front end can put its own checks between them (the
+/// command line parses its segmentation flags after taking the folder):
+///
+/// 1. [`crate::discover()`] the models of a folder, and [`Shard::select`] this process's share;
+/// 2. [`Batch::open`] the output folder: create it and take the shard's lock file, so that two
+///    processes never run the same shard into one folder (different shards may, as a cluster
+///    job array does);
+/// 3. [`Batch::plan`]: skip the models done earlier with the same [`BatchOptions::settings`],
+///    restore their summary lines if lost, refuse a folder made with other settings;
+/// 4. [`Plan::run`]: [`BatchOptions::jobs`] threads claim the remaining models one at a time (a
+///    lock file per model, `OUT/.<name>.lock`, so that no two processes ever segment the same
+///    model, whatever shards they were given), process each (read, segment, score, write
+///    `OUT/<name>.seg` and `OUT/<name>.json`; a model's failure is recorded, never fatal) and
+///    append its summary line ([`crate::SUMMARY`]) as soon as it is done.
+///
+/// Each model's result depends neither on the order nor on the number of jobs or processes:
+/// with one job the summary lines come in list order, with more in completion order, and
+/// [`crate::merge()`] deduplicates and sorts them, so its report is the same either way.
+/// [`run_batch`] does all four stages in one call. The engine prints nothing: it tells a
+/// [`Progress`] what happens.
 #[derive(Debug)]
 pub struct Batch {
     out: PathBuf,
@@ -163,6 +161,13 @@ impl Batch {
 
     /// Opens the summary for appending and finds the models of `models` still to do with
     /// `options`, telling `progress` of each one skipped.
+    ///
+    /// A model is done when its `OUT/<name>.json` exists and parses: it is written last, after
+    /// the `.seg` and any extra outputs, so its presence marks a complete model. Each `.json`
+    /// stores the settings it was made with and the model's summary line. A model done with
+    /// the same [`BatchOptions::settings`] is skipped, and its summary line appended again if
+    /// the summary lost it (a run killed between the two writes); a model done with other
+    /// settings refuses the batch, so results of different settings never mix in one folder.
     ///
     /// # Errors
     /// [`EvalError::OtherSettings`] when a model was done with other settings; the summary's
@@ -264,10 +269,7 @@ impl<'a> Plan<'a> {
                 let mut outcome = process(model, self.options, self.out, extra);
                 if let Err(e) = self.appender.append(&outcome.line) {
                     outcome.ok = false;
-                    outcome
-                        .line
-                        .error
-                        .get_or_insert_with(|| crate::model::chain(&e));
+                    outcome.line.error.get_or_insert_with(|| chain(&e));
                 }
                 let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
                 if !outcome.ok {
@@ -324,7 +326,7 @@ fn claim_model(out: &Path, model: &Model) -> Result<Lock, String> {
 /// `options`.
 ///
 /// # Errors
-/// As [`crate::discover`], [`Batch::open`] and [`Batch::plan`]. Failures of single models are
+/// As [`crate::discover()`], [`Batch::open`] and [`Batch::plan`]. Failures of single models are
 /// not errors: they are in the outcome and the summary.
 pub fn run_batch(
     dir: &Path,

@@ -1,11 +1,4 @@
-//! The models of a folder and their ground truths.
-//!
-//! The Princeton Segmentation Benchmark layout (`DIR/off/<id>.off`, ground truths
-//! `DIR/seg/<id>/*.seg`) is used when `DIR/off` is a folder; otherwise every mesh file (`.obj`,
-//! `.off`, `.ply`, `.stl`, optionally `.gz`) directly in `DIR` is a model, with ground truths in
-//! `DIR/seg/<name>/*.seg` when that folder exists. A model's name is its file name without the
-//! extensions; names are sorted in natural order ([`crate::natural_key`]), so the list, and
-//! with it every [`crate::Shard`], depends on the file names only.
+//! The models of a folder and their ground truths ([`discover()`]).
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +24,15 @@ pub struct Model {
 }
 
 /// The models of `dir` in natural order of their names, with their ground truths.
+///
+/// The Princeton Segmentation Benchmark layout (`DIR/off/<id>.off`, ground truths
+/// `DIR/seg/<id>/*.seg`, Chen, Golovinskiy, Funkhouser 2009) is used when `DIR/off` is a
+/// folder; otherwise every mesh file (`.obj`, `.off`, `.ply`, `.stl`, optionally `.gz`)
+/// directly in `DIR` is a model, with ground truths in `DIR/seg/<name>/*.seg` (or `.seg.gz`)
+/// when that folder exists. A model's name is its file name without the extensions
+/// ([`model_name`]); names and truths are sorted in natural order ([`crate::natural_key`]:
+/// PSB ids numerically), so the list, and with it every [`crate::Shard`], depends on the file
+/// names only.
 ///
 /// # Errors
 /// [`EvalError::NotAFolder`], [`EvalError::ListFolder`] (a folder that cannot be listed),

@@ -1,6 +1,6 @@
 //! A model's output files, all or none: `OUT/<name>.seg`, any extra outputs the front end
 //! asks for (the command line's `--parts`), and `OUT/<name>.json` last, whose presence marks
-//! the model as done (see [`crate::resume`](crate::Batch::plan)).
+//! the model as done (the `resume` module).
 //!
 //! Every file is staged to a temporary file next to its destination
 //! (`imseg_halfedge::io::stage`) and put in place only when all are staged: destinations that

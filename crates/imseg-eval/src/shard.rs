@@ -1,6 +1,4 @@
-//! Shards of a model list: shard `i/n` keeps the models whose position in the natural-order
-//! list is congruent to `i` mod `n`. The split depends on the file names only, so every shard
-//! of a cluster job array sees the same list, and the `n` shards partition it.
+//! Shards of a model list ([`Shard`]).
 
 use std::fmt;
 use std::str::FromStr;
@@ -8,7 +6,10 @@ use std::str::FromStr;
 use crate::EvalError;
 use crate::discover::Model;
 
-/// Shard `index` of `count` (0 ≤ index < count).
+/// Shard `index` of `count` (0 ≤ index < count): the models whose position in the
+/// natural-order list of [`crate::discover()`] is congruent to `index` mod `count`. The split
+/// depends on the file names only, so every shard of a cluster job array sees the same list,
+/// and the `count` shards partition it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Shard {
     index: usize,

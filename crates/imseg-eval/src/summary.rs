@@ -1,11 +1,4 @@
-//! `summary.jsonl`: one line per processed model of a batch, appended as each model finishes,
-//! and read back by resuming and by [`crate::merge`].
-//!
-//! Lines are appended under a lock with one `write` each on a file opened for appending, so
-//! processes sharing the folder (shards of a cluster job) never interleave inside a line, and a
-//! killed run keeps the lines of everything it finished. A run killed in the middle of a line
-//! leaves it cut short; the next run ends it with a newline before appending, resuming writes
-//! that model's line again, and reading reports the torn one as an incomplete record.
+//! `summary.jsonl`: its lines ([`SummaryLine`]), appending them, and reading them back.
 
 use std::collections::BTreeSet;
 use std::fs::{File, OpenOptions};
@@ -18,7 +11,15 @@ use serde::{Deserialize, Serialize};
 use crate::EvalError;
 use crate::metrics::Metrics;
 
-/// The summary file in every batch output folder.
+/// The summary file in every batch output folder: one line per processed model, appended as
+/// each model finishes, read back by resuming and by [`crate::merge()`].
+///
+/// Lines are appended under a lock with one `write` each on a file opened for appending, so
+/// processes sharing the folder (shards of a cluster job) never interleave inside a line, and a
+/// killed run keeps the lines of everything it finished. A run killed in the middle of a line
+/// leaves it cut short; the next run ends it with a newline before appending, resuming writes
+/// that model's line again, and reading reports the torn one as an incomplete record. A failed
+/// model's line has `error` set (and no metrics).
 pub const SUMMARY: &str = "summary.jsonl";
 
 /// One line of `summary.jsonl` (the field names are the file format).

@@ -6,8 +6,8 @@
 //! the GIL released on a rayon pool that survives `fork` ([`threads`]), and maps errors in
 //! one place ([`errors`]). The functions are the
 //! library calls `imseg`'s commands make, in the same order; what they compute, and how it
-//! is reported, lives in the libraries (`imseg_segment::report`, `imseg_segment::to_input`),
-//! so the Python results equal the command line's.
+//! is reported, lives in the libraries (`imseg_segment::report`, `imseg_segment::to_input`,
+//! `imseg_eval::evaluation`), so the Python results equal the command line's.
 #![warn(missing_docs)]
 
 mod arrays;
