@@ -98,7 +98,7 @@ verdict() {
     printf '%-44s %8.2f  (target %s %s)  %-6s %s\n' "$1" "$2" "$3" "$4" "$ok" "$5" | tee -a "$RESULTS"
 }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.4f", a / b }'; }
-peer() { OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 "$PEER_PYTHON" "$@"; }
+PEER_RUN=(env OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 "$PEER_PYTHON")
 json_field() { "$PEER_PYTHON" -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$OUT/last.out"; }
 
 echo "# scripts/ratios.sh, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), REPS=$REPS, load average $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -109,7 +109,7 @@ for mesh in "$KOALA" "$IGEA" "$IGEA4"; do
     for _ in $(seq "$REPS"); do
         timed "t1:$name:imseg" "$IMSEG" segment "$mesh" -k 10 --json
         timed "t1:$name:kmeans" "$IMSEG" segment "$mesh" -k 10 --method kmeans --json
-        timed "t1:$name:peer" peer "$PEER" "$mesh" --k 10 --proxy 2000 --proxy-above 3000 --quiet
+        timed "t1:$name:peer" "${PEER_RUN[@]}" "$PEER" "$mesh" --k 10 --proxy 2000 --proxy-above 3000 --quiet
     done
 done
 
@@ -134,7 +134,7 @@ for _ in $(seq "$REPS"); do
     for k in auto from-gt; do
         rm -rf "$OUT/batch-$k"
         timed "t5:$k:imseg" "$IMSEG" batch "$DATA/psb_dev" -k "$k" --out "$OUT/batch-$k"
-        peer "$ROOT/scripts/peer_batch.py" "$OUT/batch-$k" >"$OUT/peer_batch.out"
+        "${PEER_RUN[@]}" "$ROOT/scripts/peer_batch.py" "$OUT/batch-$k" >"$OUT/peer_batch.out"
         record "t5:$k:peer" "$(sed -n 's/.*seconds=//p' "$OUT/peer_batch.out")"
     done
     for jobs in 1 2; do

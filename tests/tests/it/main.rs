@@ -5,6 +5,7 @@ mod common;
 mod fuzz_corpus;
 #[path = "../../../fuzz/src/lib.rs"]
 mod fuzz_entries;
+mod kmeans;
 mod pipeline;
 mod prolongation;
 mod spectra;

@@ -4,4 +4,3 @@ mod gaps;
 mod hostile;
 mod kmeans;
 mod labels;
-mod metrics;
