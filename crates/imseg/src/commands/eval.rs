@@ -12,14 +12,35 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use imseg_eval::evaluation;
+use imseg_eval::evaluation::TruthScore;
 use imseg_eval::metrics::Metrics;
 use imseg_eval::table::{METRIC_TITLES, cell, metric_values};
 use imseg_halfedge::TriangleSoup;
-use serde_json::json;
+use serde::Serialize;
 
 use crate::cli::EvalArgs;
 use crate::commands::{print_json, print_text};
 use crate::failure::{Classify, CmdResult, Failure};
+
+/// `imseg eval --json`: the library's evaluation with the files it scored.
+#[derive(Serialize)]
+struct EvalReport<'a> {
+    mesh: String,
+    pred: String,
+    faces: usize,
+    pred_segments: usize,
+    component_split: bool,
+    truths: Vec<TruthRow<'a>>,
+    mean: &'a Metrics,
+}
+
+/// One truth's scores with its file.
+#[derive(Serialize)]
+struct TruthRow<'a> {
+    file: String,
+    #[serde(flatten)]
+    score: &'a TruthScore,
+}
 
 /// Runs `imseg eval`.
 pub fn run(args: &EvalArgs) -> CmdResult {
@@ -42,14 +63,25 @@ pub fn run(args: &EvalArgs) -> CmdResult {
     )
     .input_err(format!("{}: cannot evaluate", args.mesh.display()))?;
     if args.json {
-        let mut report = serde_json::to_value(&scored).runtime_err("cannot encode the report")?;
-        report["mesh"] = json!(args.mesh.display().to_string());
-        report["pred"] = json!(args.pred.display().to_string());
-        if let Some(rows) = report["truths"].as_array_mut() {
-            for (row, path) in rows.iter_mut().zip(&args.truths) {
-                row["file"] = json!(path.display().to_string());
-            }
-        }
+        let report = EvalReport {
+            mesh: args.mesh.display().to_string(),
+            pred: args.pred.display().to_string(),
+            faces: scored.faces,
+            pred_segments: scored.pred_segments,
+            component_split: scored.component_split,
+            truths: args
+                .truths
+                .iter()
+                .zip(&scored.truths)
+                .map(|(path, score)| TruthRow {
+                    file: path.display().to_string(),
+                    score,
+                })
+                .collect(),
+            mean: &scored.mean,
+        };
+        // Through a `Value`, whose keys are sorted: the output stays as it was.
+        let report = serde_json::to_value(report).runtime_err("cannot encode the report")?;
         print_json(&report)?;
     } else {
         let rows: Vec<Row> = args
