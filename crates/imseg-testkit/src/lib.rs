@@ -1,5 +1,5 @@
-//! Assertion helpers shared by the imseg crates' tests: one definition of "close" instead of a
-//! copy per test file. No dependencies, so every crate (the eigen-solver too, which knows no
+//! Helpers shared by the imseg crates' tests: one definition of "close" instead of a copy per
+//! test file, and planted point clusters for the clustering tests. No dependencies, so every crate (the eigen-solver too, which knows no
 //! mesh) can take it as a dev-dependency.
 #![warn(missing_docs)]
 
@@ -57,4 +57,36 @@ mod tests {
     fn the_failing_index_is_named() {
         assert_all_close(&[1.0, 2.0], &[1.0, 3.0], 1e-9, 0.0, "v");
     }
+}
+
+/// xorshift64*: a tiny seeded generator, so tests need no random-number dependency.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// A value uniform in `[0, 1)`.
+    pub fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `n_per` points around each centre, uniform in a cube of half-width `spread`, interleaved
+/// (point `i` belongs to centre `i % centres.len()`), row-major `n × 3`, with the planted label
+/// of each point.
+#[must_use]
+pub fn blobs(centres: &[[f64; 3]], n_per: usize, spread: f64, seed: u64) -> (Vec<f64>, Vec<u32>) {
+    let mut rng = Rng(seed);
+    let mut pts = Vec::new();
+    let mut truth = Vec::new();
+    for _ in 0..n_per {
+        for (c, centre) in centres.iter().enumerate() {
+            for x in centre {
+                pts.push(x + spread * (2.0 * rng.uniform() - 1.0));
+            }
+            truth.push(c as u32);
+        }
+    }
+    (pts, truth)
 }
