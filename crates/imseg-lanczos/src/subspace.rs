@@ -3,11 +3,16 @@
 //! mesh and prolongated to the fine one are already close, so a few block solves with one
 //! factorization of the fine `L − σM` finish the job.
 //!
-//! Iteration: `Y ← (L − σM)⁻¹ M X_active`, M-orthogonalize `Y` against the locked vectors,
+//! Iteration: `Y ← (L − σM)⁻¹ M X_solve`, M-orthogonalize `Y` against the locked vectors,
 //! Rayleigh–Ritz with `L` on `Y` (or on `[X_active, P, Y]`, accelerated, P the previous update
-//! directions), lock the leading pairs whose residual meets the tolerance. Eigenvector `i`
-//! converges like `((λ_i − σ)/(λ_{p+1} − σ))^k` for a block of `p` vectors, which is why guard
-//! vectors (`p > nev`) pay off.
+//! directions), lock the leading pairs whose residual meets the tolerance (hard locking: a locked
+//! pair is neither solved for nor rotated again, and every new direction is M-orthogonalized
+//! against it). Eigenvector `i` converges like `((λ_i − σ)/(λ_{p+1} − σ))^k` for a block of `p`
+//! vectors, which is why guard vectors (`p > nev`) pay off. `X_solve` is the whole active block
+//! in a plain step (always the first) and only its unconverged wanted columns in an accelerated
+//! one: the guard Ritz vectors stay in the search space, rotated by each Rayleigh–Ritz, but get
+//! no new directions of their own (soft locking of the guards, [`SubspaceConfig::solve_guards`]).
+//! The solved columns, not the steps, are the cost that counts ([`SolveStats::operator_applications`]).
 //!
 //! Cost per step on #V rows: one block solve, one product `L·Y` of the new directions (four
 //! columns per pass over `L`), a few Gram matrices and small right-multiplications of the search
@@ -60,6 +65,15 @@ pub struct SubspaceConfig {
     /// after the first step that fails to halve the residual the iteration continues with plain
     /// steps. Default `true`.
     pub accelerate: bool,
+    /// Whether accelerated steps also solve for the guard columns (the `p − nev` beyond the
+    /// wanted ones). Default `false`: guard columns are solved in plain steps only (always the
+    /// first), and afterwards stay in the Rayleigh–Ritz space as they are — soft-locked — so an
+    /// accelerated step solves only the unconverged wanted columns. What the guards do for the
+    /// wanted pairs, hold the eigendirections just above them out of the wanted Ritz vectors,
+    /// they do to about their own accuracy after one step; solving them again saved at most one
+    /// step in the refinements measured, for 36–91 % more column solves (crate README,
+    /// "Locking").
+    pub solve_guards: bool,
 }
 
 impl Default for SubspaceConfig {
@@ -69,6 +83,7 @@ impl Default for SubspaceConfig {
             max_iterations: 50,
             seed: 0x5eed,
             accelerate: true,
+            solve_guards: false,
         }
     }
 }
@@ -124,9 +139,18 @@ pub fn subspace_iteration(
         // The first step is plain: the prolongated start carries large high-frequency errors
         // that a search space containing it would mix back into the Ritz vectors.
         let accelerate = config.accelerate && !stalled && stats.iterations > 0;
-        space.inverse_step(&m, factorization, locked, accelerate, &mut stats);
+        // The columns to solve: a plain step replaces the active block by the Ritz vectors of
+        // the new one, so it solves them all; an accelerated step solves the unconverged wanted
+        // columns only (unless told otherwise), keeping the guard Ritz vectors in the
+        // Rayleigh–Ritz space without new directions of their own.
+        let solve = if accelerate && !config.solve_guards {
+            nev - locked
+        } else {
+            space.p - locked
+        };
+        space.inverse_step(&m, factorization, locked, solve, accelerate, &mut stats);
         let theta = if accelerate {
-            space.accelerated_ritz(&l, &m, locked)
+            space.accelerated_ritz(&l, &m, locked, solve)
         } else {
             space.plain_ritz(&l, &m, locked)
         };
@@ -265,17 +289,17 @@ impl SearchSpace {
         locked
     }
 
-    /// Inverse iteration on the active (unlocked) columns only: `Y = A⁻¹ M X_active`, written
-    /// after P when accelerating (P is dropped otherwise).
+    /// Inverse iteration on the first `active` unlocked columns only: `Y = A⁻¹ M X[locked ..
+    /// locked + active]`, written after P when accelerating (P is dropped otherwise).
     fn inverse_step(
         &mut self,
         m: &MassOp<'_>,
         factorization: &Factorization,
         locked: usize,
+        active: usize,
         accelerate: bool,
         stats: &mut SolveStats,
     ) {
-        let active = self.p - locked;
         if !accelerate {
             self.p_cols = 0;
         }
@@ -295,12 +319,20 @@ impl SearchSpace {
     /// alone, and the update directions P add CG-like momentum (Knyazev 2001). P is kept across
     /// locking: its locked directions are removed by the orthogonalization. Writes
     /// `X_new = [X_active, D]·U` and `P_new = D·U_D` (the part along the new directions D) in
-    /// place into the X and P columns; returns the Ritz values.
-    fn accelerated_ritz(&mut self, l: &Csr<'_>, m: &MassOp<'_>, locked: usize) -> Vec<f64> {
+    /// place into the X and P columns; returns the Ritz values. Y holds `solved` columns, which
+    /// may be fewer than the active Ritz vectors (the guards were not solved): every active
+    /// Ritz vector is still rotated within the whole space.
+    fn accelerated_ritz(
+        &mut self,
+        l: &Csr<'_>,
+        m: &MassOp<'_>,
+        locked: usize,
+        solved: usize,
+    ) -> Vec<f64> {
         let (p, active) = (self.p, self.p - locked);
         let y0 = p + self.p_cols;
         let (s, ls) = (&mut self.s, &mut self.ls);
-        let rank = orthonormalize_against(m, s.mat_mut().subcols_mut(0, y0 + active), p);
+        let rank = orthonormalize_against(m, s.mat_mut().subcols_mut(0, y0 + solved), p);
         apply_csr(
             l,
             s.mat().subcols(p, rank),

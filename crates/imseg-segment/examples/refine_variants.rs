@@ -1,6 +1,8 @@
-//! Times the full-resolution refinement under several guard/acceleration settings.
+//! Runs the full-resolution refinement under several guard/acceleration settings and prints
+//! each one's steps and column solves (the cost that does not depend on the machine) and times.
 //! Run: `cargo run --release -p imseg-segment --example refine_variants -- MESH [SUBDIVISIONS [VARIANT [K [GUARD]]]]`
-//! (K: segments, default 10; GUARD: the guard count of an extra variant, index 7)
+//! (K: segments, default 10; GUARD: the guard count of two extra variants, indices 7 and 9;
+//! variants 8 and 9 solve the guard columns in every step)
 #![allow(clippy::print_stdout)]
 
 use imseg_halfedge::generators::{Subdivision, subdivide};
@@ -24,15 +26,17 @@ fn main() {
     }
     let mesh = clean(&soup, &CleanConfig::default()).expect("clean").mesh;
     println!("{} vertices", mesh.positions().len());
-    for (guard, accelerate) in [
-        (None, true),
-        (None, false),
-        (Some(10), false),
-        (Some(10), true),
-        (Some(20), false),
-        (Some(4), true),
-        (Some(7), true),
-        (extra_guard, true),
+    for (guard, accelerate, solve_guards) in [
+        (None, true, false),
+        (None, false, false),
+        (Some(10), false, false),
+        (Some(10), true, false),
+        (Some(20), false, false),
+        (Some(4), true, false),
+        (Some(7), true, false),
+        (extra_guard, true, false),
+        (None, true, true),
+        (extra_guard, true, true),
     ]
     .into_iter()
     .enumerate()
@@ -43,15 +47,18 @@ fn main() {
         config.k = KChoice::Fixed(k);
         config.refine.guard = guard;
         config.refine.accelerate = accelerate;
+        config.refine.solve_guards = solve_guards;
         let t = std::time::Instant::now();
         let r = segment(&mesh, &config).expect("segments");
         let f = r.refinement.as_ref().expect("proxy path");
         println!(
-            "k {k} guard {guard:?} accelerate {accelerate}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, fell back {}, residuals {}",
+            "k {k} guard {guard:?} (block {}) accelerate {accelerate} solve guards {solve_guards}: total {:.2} s, factorize {:.2} s, refine {:.2} s, {} iterations, {} column solves, fell back {}, residuals {}",
+            f.block,
             t.elapsed().as_secs_f64(),
             r.timings.get("factorize"),
             r.timings.get("refine"),
             f.iterations,
+            f.column_solves,
             f.fell_back_to_lanczos,
             f.residual_history
                 .iter()

@@ -37,6 +37,10 @@ pub struct RefineConfig {
     /// Use the accelerated (LOBPCG-style) search space of `imseg_lanczos::subspace_iteration`:
     /// fewer iterations, each about three times wider.
     pub accelerate: bool,
+    /// Solve the guard columns in every step, as the wanted ones (`imseg_lanczos::
+    /// SubspaceConfig::solve_guards`); by default only the first, plain step solves them, which
+    /// took 31 % and 27 % fewer column solves on Igea (134k) and the 933k armadillo at k = 10.
+    pub solve_guards: bool,
 }
 
 impl Default for RefineConfig {
@@ -46,6 +50,7 @@ impl Default for RefineConfig {
             max_iterations: 50,
             guard: None,
             accelerate: true,
+            solve_guards: false,
         }
     }
 }
@@ -61,6 +66,11 @@ pub struct RefineReport {
     pub sigma: f64,
     /// Subspace iterations run.
     pub iterations: usize,
+    /// Right-hand-side columns solved with the factorization over the whole refinement
+    /// (`SolveStats::operator_applications`): `iterations × block` without locking, less when
+    /// converged pairs are locked and later steps solve only the active columns. The cost
+    /// measure of the refinement that does not depend on the machine.
+    pub column_solves: usize,
     /// Largest residual among the wanted pairs after each iteration (entry 0: the prolongated
     /// start block).
     pub residual_history: Vec<f64>,
@@ -219,6 +229,7 @@ pub fn refine(
     sc.tol = config.tol;
     sc.accelerate = config.accelerate;
     sc.max_iterations = config.max_iterations;
+    sc.solve_guards = config.solve_guards;
     let result = subspace_iteration(l.view(), &mass_op, factor, &x0, k, &sc);
     timings.push("refine", t);
     match result {
@@ -228,6 +239,7 @@ pub fn refine(
                 block: width,
                 sigma,
                 iterations: pairs.stats.iterations,
+                column_solves: pairs.stats.operator_applications,
                 residual_history: pairs.stats.residual_history.clone(),
                 fell_back_to_lanczos: false,
                 solve_seconds: pairs.stats.solve_seconds,
@@ -249,6 +261,7 @@ pub fn refine(
                 block: width,
                 sigma,
                 iterations: partial.stats.iterations,
+                column_solves: partial.stats.operator_applications,
                 residual_history: partial.stats.residual_history.clone(),
                 fell_back_to_lanczos: true,
                 solve_seconds: partial.stats.solve_seconds,

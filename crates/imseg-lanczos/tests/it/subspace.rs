@@ -258,3 +258,136 @@ fn multi_chunk_solve_is_bit_identical_on_one_and_two_threads() {
     }
     assert!(m_orthonormality_error(&one.eigenvectors, &mass).unwrap() < 1e-10);
 }
+
+/// `min_i |x_iᵀ M e_i|` over the columns of `x` and `e` (both M-orthonormal): 1 when each
+/// computed vector is the reference eigenvector up to sign.
+fn min_alignment(x: &Block, e: &Block, mass: &[f64]) -> f64 {
+    (0..x.n_cols())
+        .map(|i| {
+            x.col(i)
+                .iter()
+                .zip(e.col(i))
+                .zip(mass)
+                .map(|((a, b), m)| a * b * m)
+                .sum::<f64>()
+                .abs()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn locking_solves_fewer_columns_and_matches_the_dense_pairs() {
+    // A 30 × 23 grid with a random lumped mass: distinct eigenvalues (checked below), so each
+    // computed eigenvector is comparable with the dense one.
+    let l = kron_sum(&path(30), &path(23));
+    let n = l.rows();
+    let m = random_mass(n, 0.5, 2.0, 21);
+    let mass = Mass::Diagonal(&m);
+    let dense = imseg_lanczos::dense::generalized_eigen(l.view(), &mass).unwrap();
+    let (nev, p) = (8, 12);
+    for i in 1..=nev {
+        let (a, b) = (dense.eigenvalues[i - 1], dense.eigenvalues[i]);
+        assert!(b - a > 1e-3 * b, "λ{} and λ{i} must be distinct", i - 1);
+    }
+    // Equal noise on every column: the low pairs, whose rate (λ_i − σ)/(λ_{p+1} − σ) is best,
+    // converge first and are locked while the rest go on.
+    let x0 = perturbed(&dense.eigenvectors, &m, p, 1e-2, 5);
+    let a = shifted(l.view(), &mass, -1e-3).unwrap();
+    let sym = Symbolic::analyze(a.view()).unwrap();
+    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let mut config = SubspaceConfig::default();
+    config.tol = 1e-9;
+    let r = subspace_iteration(l.view(), &mass, &fact, &x0, nev, &config).unwrap();
+    let s = &r.stats;
+    // Locking and the soft-locked guards at work: fewer columns than steps × block.
+    assert!(
+        s.operator_applications < s.iterations * p,
+        "{} column solves over {} steps of {p}",
+        s.operator_applications,
+        s.iterations
+    );
+    // The first step is plain and solves the whole block, the later ones at most the wanted.
+    assert!(s.operator_applications <= p + (s.iterations - 1) * nev);
+    assert_eq!(r.n_converged, nev);
+    for k in 0..nev {
+        // λ ≤ 8 and a residual of 1e-9·(|λ| + 1) bounds the eigenvalue error by its square over
+        // the gap, far below these tolerances; the eigenvector error by residual / gap ≈ 1e-6.
+        assert_close(
+            r.eigenvalues[k],
+            dense.eigenvalues[k],
+            1e-11,
+            1e-10,
+            &format!("λ{k}"),
+        );
+        assert!(
+            r.residuals[k] <= config.tol,
+            "residual {k}: {}",
+            r.residuals[k]
+        );
+    }
+    let fresh = imseg_lanczos::residuals(l.view(), &mass, &r.eigenvalues, &r.eigenvectors).unwrap();
+    assert!(
+        fresh.iter().all(|&v| v <= config.tol),
+        "fresh residuals {fresh:?}"
+    );
+    assert!(m_orthonormality_error(&r.eigenvectors, &mass).unwrap() < 1e-12);
+    let align = min_alignment(&r.eigenvectors, &dense.eigenvectors.columns(0, nev), &m);
+    assert!(
+        1.0 - align < 1e-9,
+        "alignment with the dense eigenvectors {align}"
+    );
+
+    // Solving the guards in every step as well: the same pairs for more columns.
+    let mut every = config.clone();
+    every.solve_guards = true;
+    let e = subspace_iteration(l.view(), &mass, &fact, &x0, nev, &every).unwrap();
+    assert!(
+        e.stats.operator_applications > s.operator_applications,
+        "guards every step {} vs first step only {}",
+        e.stats.operator_applications,
+        s.operator_applications
+    );
+    for k in 0..nev {
+        assert_close(
+            r.eigenvalues[k],
+            e.eigenvalues[k],
+            1e-11,
+            1e-10,
+            &format!("λ{k}"),
+        );
+    }
+}
+
+#[test]
+fn a_wanted_set_ending_inside_a_double_eigenvalue_converges() {
+    // The 24 × 24 grid: 0, α₁ (twice), 2α₁, α₂ (twice), … with α_k = 2 − 2cos(πk/24). Five
+    // wanted pairs end inside the double α₂, so the other copy is a guard vector that is not
+    // solved for after the first step; the wanted copy must still converge, M-orthogonal to the
+    // locked pairs below it.
+    let l = kron_sum(&path(24), &path(24));
+    let n = l.rows();
+    let exact = grid_spectrum(24, 24);
+    assert_close(exact[4], exact[5], 1e-14, 0.0, "α₂ is double");
+    let dense = imseg_lanczos::dense::generalized_eigen(l.view(), &Mass::Identity).unwrap();
+    let ones = vec![1.0; n];
+    let (nev, p) = (5, 9);
+    let x0 = perturbed(&dense.eigenvectors, &ones, p, 1e-2, 9);
+    let a = shifted(l.view(), &Mass::Identity, -1e-3).unwrap();
+    let sym = Symbolic::analyze(a.view()).unwrap();
+    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let r = subspace_iteration(
+        l.view(),
+        &Mass::Identity,
+        &fact,
+        &x0,
+        nev,
+        &SubspaceConfig::default(),
+    )
+    .unwrap();
+    assert!(r.stats.operator_applications < r.stats.iterations * p);
+    for k in 0..nev {
+        assert_close(r.eigenvalues[k], exact[k], 1e-12, 1e-10, &format!("λ{k}"));
+        assert!(r.residuals[k] <= 1e-10, "residual {k}: {}", r.residuals[k]);
+    }
+    assert!(m_orthonormality_error(&r.eigenvectors, &Mass::Identity).unwrap() < 1e-12);
+}
