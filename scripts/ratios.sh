@@ -54,6 +54,8 @@ TIMES="$OUT/times"
 # on the same refinement code with refinement.column_solves added).
 BASE_SOLVES_IGEA=98
 BASE_SOLVES_ARMADILLO=84
+BASE_COLUMNS_IGEA=75
+BASE_COLUMNS_ARMADILLO=64
 
 echo "building (release)..." >&2
 cargo build -q --release -p imseg 2>>"$LOG"
@@ -159,8 +161,10 @@ awk -F'|' 'NR > 3 && NF > 8 { gsub(/ /, "", $2); gsub(/[^0-9.]/, "", $9); printf
 done
 si=$(median t3:igea:solves)
 sa=$(median t3:arma:solves)
-verdict "T3 column solves / f6e3e66's, Igea" "$(ratio "$si" "$BASE_SOLVES_IGEA")" "<=" 0.6 "$si against $BASE_SOLVES_IGEA"
-verdict "T3 column solves / f6e3e66's, armadillo-x64" "$(ratio "$sa" "$BASE_SOLVES_ARMADILLO")" "<=" 0.6 "$sa against $BASE_SOLVES_ARMADILLO"
+verdict "T3 column solves / 7 x 14, Igea" "$(ratio "$si" "$BASE_SOLVES_IGEA")" "<=" 0.6 "$si against $BASE_SOLVES_IGEA"
+verdict "T3 column solves / 6 x 14, armadillo" "$(ratio "$sa" "$BASE_SOLVES_ARMADILLO")" "<=" 0.6 "$sa against $BASE_SOLVES_ARMADILLO"
+verdict "T3 column solves / f6e3e66's real, Igea" "$(ratio "$si" "$BASE_COLUMNS_IGEA")" "<=" 0.6 "$si against the $BASE_COLUMNS_IGEA it solved"
+verdict "T3 column solves / f6e3e66's real, armadillo" "$(ratio "$sa" "$BASE_COLUMNS_ARMADILLO")" "<=" 0.6 "$sa against the $BASE_COLUMNS_ARMADILLO it solved"
 for mesh in "$ARMA" "$TORUS"; do
     name=$(basename "$mesh")
     i=$(median "t4:$name:imseg")
