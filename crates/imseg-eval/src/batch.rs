@@ -32,7 +32,8 @@ pub struct BatchOptions {
     /// settings is refused, so results of different settings never mix. Whatever decides the
     /// results belongs in it.
     pub settings: String,
-    /// Models processed at once (at least 1; default 1). The results do not depend on it.
+    /// Models processed at once (at least 1; default 1, so that `summary.jsonl` lists the models
+    /// in order; [`default_jobs`] is the fastest). The results do not depend on it.
     pub jobs: usize,
 }
 
@@ -46,6 +47,15 @@ impl Default for BatchOptions {
             jobs: 1,
         }
     }
+}
+
+/// One model per core (`std::thread::available_parallelism`, 1 if unknown), the command line's
+/// default: on the 38 PSB dev models with `-k auto` on 2 cores, two models at once take 8.0 s
+/// against 11.4 s one at a time (`scripts/ratios.sh`, BENCHMARKS.md); each model's own
+/// parallel stages leave a core idle much of the time at these sizes (5k–30k vertices).
+#[must_use]
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
 }
 
 /// What a batch tells its front end as it goes (the command line draws a progress bar and

@@ -71,7 +71,9 @@ pub mod metrics;
 pub mod table;
 pub mod truths;
 
-pub use batch::{Batch, BatchOptions, BatchOutcome, Plan, Progress, Quiet, run_batch};
+pub use batch::{
+    Batch, BatchOptions, BatchOutcome, Plan, Progress, Quiet, default_jobs, run_batch,
+};
 pub use category::{CATEGORIES, OTHER, category_of};
 pub use discover::{Model, discover, model_name};
 pub use error::EvalError;

@@ -96,8 +96,9 @@ pub struct BatchArgs {
     /// deterministically, so a cluster job array can run the shards anywhere.
     #[arg(long, value_name = "i/n")]
     pub shard: Option<String>,
-    /// Models processed at once.
-    #[arg(long, default_value_t = 1)]
+    /// Models processed at once (default: one per core, the fastest measured; the results do
+    /// not depend on it).
+    #[arg(long, default_value_t = imseg_eval::default_jobs())]
     pub jobs: usize,
     #[command(flatten)]
     pub band: BandOptions,
