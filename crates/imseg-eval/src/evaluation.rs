@@ -7,7 +7,7 @@ use imseg_segment::labels::split_edge_connected;
 use serde::Serialize;
 
 use crate::EvalError;
-use crate::metrics::{Metrics, evaluate, evaluate_many};
+use crate::metrics::{Metrics, MetricsConfig, evaluate_each_with, mean_of};
 
 /// The metrics against one ground truth in [`Evaluation`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -68,16 +68,23 @@ pub fn evaluation(
     } else {
         pred
     };
-    let scores = truths
-        .iter()
-        .map(|t| {
-            Ok(TruthScore {
-                metrics: evaluate(positions, triangles, pred, t)?,
-                segments: count_segments(t),
-            })
+    // One preparation of the mesh and the prediction's cut for every truth and the mean.
+    let each = evaluate_each_with(
+        positions,
+        triangles,
+        pred,
+        truths,
+        &MetricsConfig::default(),
+    )?;
+    let mean = mean_of(&each);
+    let scores = each
+        .into_iter()
+        .zip(truths)
+        .map(|(metrics, t)| TruthScore {
+            metrics,
+            segments: count_segments(t),
         })
-        .collect::<Result<Vec<_>, EvalError>>()?;
-    let mean = evaluate_many(positions, triangles, pred, truths)?;
+        .collect();
     Ok(Evaluation {
         faces: triangles.len(),
         pred_segments: count_segments(pred),

@@ -288,6 +288,24 @@ pub fn evaluate_many_with(
     truths: &[Vec<u32>],
     config: &MetricsConfig,
 ) -> Result<Metrics, EvalError> {
+    Ok(mean_of(&evaluate_each_with(
+        positions, triangles, pred, truths, config,
+    )?))
+}
+
+/// The metrics of `pred` against each of `truths` (in their order), with explicit options; the
+/// mesh-dependent parts (areas, edge graph, the prediction's cut distances) are computed once
+/// for all truths.
+///
+/// # Errors
+/// [`EvalError::Empty`] when `truths` is empty; otherwise as [`evaluate_with`].
+pub fn evaluate_each_with(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    pred: &[u32],
+    truths: &[Vec<u32>],
+    config: &MetricsConfig,
+) -> Result<Vec<Metrics>, EvalError> {
     if truths.is_empty() {
         return Err(EvalError::Empty {
             what: "ground truths",
@@ -296,14 +314,20 @@ pub fn evaluate_many_with(
     let prep = Prepared::new(positions, triangles, config)?;
     check_labels(triangles, pred, "predicted face labels")?;
     let cut = prep.cut_field(pred);
-    let all: Vec<Metrics> = truths
+    truths
         .iter()
         .map(|t| prep.evaluate(pred, &cut, t))
-        .collect::<Result<_, _>>()?;
+        .collect()
+}
+
+/// The mean of per-truth metrics, as [`evaluate_many`] reports it: Cut Discrepancy over the
+/// truths where it is defined (`None` when it is defined for none, or `all` is empty).
+#[must_use]
+pub fn mean_of(all: &[Metrics]) -> Metrics {
     let n = all.len() as f64;
     let mean = |f: fn(&Metrics) -> f64| all.iter().map(f).sum::<f64>() / n;
     let cds: Vec<f64> = all.iter().filter_map(|m| m.cut_discrepancy).collect();
-    Ok(Metrics {
+    Metrics {
         rand_index_error: mean(|m| m.rand_index_error),
         hamming: mean(|m| m.hamming),
         hamming_rm: mean(|m| m.hamming_rm),
@@ -315,7 +339,7 @@ pub fn evaluate_many_with(
         } else {
             Some(cds.iter().sum::<f64>() / cds.len() as f64)
         },
-    })
+    }
 }
 
 /// Mesh data shared by all evaluations on one mesh.

@@ -5,8 +5,8 @@
 use imseg_eval::EvalError;
 use imseg_eval::matching::{best_matching, best_matching_agreement, max_weight_assignment};
 use imseg_eval::metrics::{
-    CutAverage, MetricWeighting, Metrics, MetricsConfig, average_radius, evaluate, evaluate_many,
-    evaluate_with,
+    CutAverage, MetricWeighting, Metrics, MetricsConfig, average_radius, evaluate,
+    evaluate_each_with, evaluate_many, evaluate_with, mean_of,
 };
 
 /// Two squares side by side, x in {0, 1, x2}, y in {0, 1}, z = 0; four triangles:
@@ -221,6 +221,10 @@ fn many_truths_are_averaged() {
             what: "ground truths"
         }
     ));
+    // One preparation for all truths gives each truth's metrics exactly, and their mean.
+    let each = evaluate_each_with(&p, &t, &pred, &truths, &MetricsConfig::default()).unwrap();
+    assert_eq!(each, [a, b]);
+    assert_eq!(mean_of(&each), m);
 }
 
 #[test]
