@@ -60,6 +60,7 @@ mod tests {
 }
 
 /// xorshift64*: a tiny seeded generator, so tests need no random-number dependency.
+#[derive(Debug)]
 pub struct Rng(pub u64);
 
 impl Rng {
