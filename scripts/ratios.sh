@@ -178,5 +178,5 @@ for k in auto from-gt; do
     p=$(median "t5:$k:peer")
     verdict "T5 peer / imseg batch, -k $k" "$(ratio "$p" "$i")" ">=" 5 "imseg ${i} s, peer ${p} s (38 models)"
 done
-echo "batch -k auto: --jobs 1 $(median t5:jobs1) s, --jobs 2 $(median t5:jobs2) s, default ($("$IMSEG" batch --help | awk '/--jobs/ { f = 1 } f && /default:/ { print; exit }' | tr -d ' ')) $(median t5:auto:imseg) s"
+echo "batch -k auto: --jobs 1 $(median t5:jobs1) s, --jobs 2 $(median t5:jobs2) s, default --jobs $("$IMSEG" batch --help | awk '/--jobs/ { f = 1 } f && /\[default:/ { gsub(/.*\[default: |\].*/, ""); print; exit }') $(median t5:auto:imseg) s"
 echo "load average at the end $(cut -d' ' -f1-3 /proc/loadavg); raw times in $TIMES"
