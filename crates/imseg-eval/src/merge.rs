@@ -102,15 +102,8 @@ impl Group {
         }
         if let Some(m) = &l.metrics {
             self.evaluated += 1;
-            let v = [
-                m.rand_index_error,
-                m.hamming,
-                m.hamming_rm,
-                m.hamming_rf,
-                m.gce,
-                m.lce,
-            ];
-            for (s, x) in self.sums.iter_mut().zip(v) {
+            // The six always-defined metrics; Cut Discrepancy is averaged where defined.
+            for (s, x) in self.sums.iter_mut().zip(crate::table::metric_values(m)) {
                 *s += x;
             }
             if let Some(cd) = m.cut_discrepancy {
