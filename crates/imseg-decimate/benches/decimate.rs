@@ -22,7 +22,7 @@ use imseg_decimate::{
     prolongation,
 };
 use imseg_halfedge::generators::{self, Subdivision};
-use imseg_halfedge::{CleanConfig, HalfedgeMesh, TriangleSoup, clean};
+use imseg_halfedge::{CleanConfig, ManifoldMesh, TriangleSoup, clean};
 
 const TARGET: usize = 2000;
 
@@ -72,13 +72,11 @@ fn diagonal(p: &[[f64; 3]]) -> f64 {
 }
 
 fn bench(name: &str, fine: &TriangleSoup, runs: usize) {
-    let mesh =
-        HalfedgeMesh::from_triangles(fine.positions.len(), &fine.triangles).expect("manifold");
+    let mesh = ManifoldMesh::try_from(fine.clone()).expect("manifold");
     let diag = diagonal(&fine.positions);
     let config = DecimateConfig::with_target(Target::Vertices(TARGET));
-    let (t_ours, ours): (f64, Decimation) = time(runs, || {
-        decimate(&mesh, &fine.positions, &config).expect("decimates")
-    });
+    let (t_ours, ours): (f64, Decimation) =
+        time(runs, || decimate(&mesh, &config).expect("decimates"));
     let (t_p, _) = time(runs, || {
         prolongation(
             &fine.positions,
@@ -112,7 +110,7 @@ fn bench(name: &str, fine: &TriangleSoup, runs: usize) {
     let mut mo_config = config.clone();
     mo_config.decimator = Decimator::Meshopt;
     let (t_mo_full, mo) = time(runs, || {
-        decimate(&mesh, &fine.positions, &mo_config).expect("meshopt decimates")
+        decimate(&mesh, &mo_config).expect("meshopt decimates")
     });
 
     let (h_ours, rms_ours) = errors(fine, &ours.positions, &ours.triangles, diag);

@@ -5,18 +5,17 @@
 #![allow(clippy::print_stdout)]
 
 use imseg_decimate::{DecimateConfig, Target, decimate};
-use imseg_halfedge::{HalfedgeMesh, generators};
+use imseg_halfedge::{ManifoldMesh, generators};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let level: u32 = args.next().map_or(Ok(5), |s| s.parse())?;
     let target: usize = args.next().map_or(Ok(500), |s| s.parse())?;
     let fine = generators::icosphere(level);
-    let mesh = HalfedgeMesh::from_triangles(fine.positions.len(), &fine.triangles)?;
+    let mesh = ManifoldMesh::try_from(fine.clone())?;
     let t = std::time::Instant::now();
     let d = decimate(
         &mesh,
-        &fine.positions,
         &DecimateConfig::with_target(Target::Vertices(target)),
     )?;
     println!(

@@ -1,6 +1,6 @@
 //! The entry points: one decimation, or a hierarchy of levels from one collapse sequence.
 
-use imseg_halfedge::HalfedgeMesh;
+use imseg_halfedge::ManifoldMesh;
 use sprs::CsMat;
 
 use crate::DecimateError;
@@ -79,49 +79,25 @@ pub struct Decimation {
     pub prolongation: CsMat<f64>,
 }
 
-/// Decimates a halfedge mesh: [`decimate_triangles`] on `mesh.triangles()`.
-///
-/// `positions` has `mesh.n_vertices()` entries. The mesh must have no isolated vertices
-/// (`imseg_halfedge::clean` removes them).
+/// Decimates the validated mesh (`imseg_halfedge::clean`'s result, which also meets
+/// [`decimate_triangles`]' requirements: oriented, manifold, no isolated vertex).
 ///
 /// # Errors
-/// As [`decimate_triangles`], plus [`DecimateError::InvalidInput`] when `positions` does not
-/// match the mesh.
-pub fn decimate(
-    mesh: &HalfedgeMesh,
-    positions: &[[f64; 3]],
-    config: &DecimateConfig,
-) -> Result<Decimation, DecimateError> {
-    check_len(mesh, positions)?;
-    decimate_triangles(mesh.triangles(), positions, config)
+/// As [`decimate_triangles`].
+pub fn decimate(mesh: &ManifoldMesh, config: &DecimateConfig) -> Result<Decimation, DecimateError> {
+    decimate_triangles(mesh.triangles(), mesh.positions(), config)
 }
 
-/// A hierarchy of levels of a halfedge mesh: [`decimate_levels_triangles`] on
-/// `mesh.triangles()`.
+/// A hierarchy of levels of the validated mesh: [`decimate_levels_triangles`] on it.
 ///
 /// # Errors
-/// As [`decimate_levels_triangles`], plus [`DecimateError::InvalidInput`] when `positions`
-/// does not match the mesh.
+/// As [`decimate_levels_triangles`].
 pub fn decimate_levels(
-    mesh: &HalfedgeMesh,
-    positions: &[[f64; 3]],
+    mesh: &ManifoldMesh,
     targets: &[usize],
     config: &DecimateConfig,
 ) -> Result<Vec<Decimation>, DecimateError> {
-    check_len(mesh, positions)?;
-    decimate_levels_triangles(mesh.triangles(), positions, targets, config)
-}
-
-fn check_len(mesh: &HalfedgeMesh, positions: &[[f64; 3]]) -> Result<(), DecimateError> {
-    if positions.len() == mesh.n_vertices() {
-        Ok(())
-    } else {
-        Err(DecimateError::InvalidInput(format!(
-            "{} positions for a mesh of {} vertices",
-            positions.len(),
-            mesh.n_vertices()
-        )))
-    }
+    decimate_levels_triangles(mesh.triangles(), mesh.positions(), targets, config)
 }
 
 /// Decimates the mesh `triangles` over `positions` as `config` says.

@@ -8,7 +8,7 @@ use imseg_decimate::{
     DecimateConfig, DecimateError, Decimation, Decimator, Target, decimate, decimate_levels,
     decimate_triangles, prolongation, representative_prolongation,
 };
-use imseg_halfedge::{CleanConfig, HalfedgeMesh, TriangleSoup, clean, generators};
+use imseg_halfedge::{CleanConfig, HalfedgeMesh, ManifoldMesh, TriangleSoup, clean, generators};
 use sprs::CsMat;
 
 /// Topological signature: (components, per-component genus, per-component boundary loops).
@@ -23,9 +23,8 @@ fn topology(n_vertices: usize, triangles: &[[u32; 3]]) -> (usize, Vec<Option<u32
     )
 }
 
-fn mesh_of(soup: &TriangleSoup) -> HalfedgeMesh {
-    HalfedgeMesh::from_triangles(soup.positions.len(), &soup.triangles)
-        .expect("generator output is manifold")
+fn mesh_of(soup: &TriangleSoup) -> ManifoldMesh {
+    ManifoldMesh::try_from(soup.clone()).expect("generator output is manifold")
 }
 
 /// `P x` for a dense vector.
@@ -80,7 +79,7 @@ fn vertices(n: usize) -> DecimateConfig {
 #[test]
 fn prolongation_reproduces_linear_functions_on_a_planar_grid() {
     let fine = generators::grid(30, 20, 3.0, 2.0, 0.3, 7);
-    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(80)).unwrap();
+    let d = decimate(&mesh_of(&fine), &vertices(80)).unwrap();
     assert!(d.report.target_reached, "{:?}", d.report);
     assert_consistent(&fine, &d);
     let f = |p: [f64; 3]| 2.0 * p[0] - 3.0 * p[1] + 0.5;
@@ -98,7 +97,7 @@ fn prolongation_reproduces_linear_functions_on_a_planar_grid() {
 #[test]
 fn grid_keeps_its_single_boundary_loop_and_corners() {
     let fine = generators::grid(25, 25, 1.0, 1.0, 0.2, 3);
-    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(40)).unwrap();
+    let d = decimate(&mesh_of(&fine), &vertices(40)).unwrap();
     assert_consistent(&fine, &d);
     let (_, genus, loops) = topology(d.positions.len(), &d.triangles);
     assert_eq!((genus, loops), (vec![Some(0)], vec![1]));
@@ -122,7 +121,7 @@ fn grid_keeps_its_single_boundary_loop_and_corners() {
 #[test]
 fn sphere_prolongation_lands_near_the_fine_surface() {
     let fine = generators::icosphere(4);
-    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(400)).unwrap();
+    let d = decimate(&mesh_of(&fine), &vertices(400)).unwrap();
     assert!(d.report.target_reached);
     assert_eq!(d.report.n_vertices, 400);
     assert_consistent(&fine, &d);
@@ -160,12 +159,12 @@ fn sphere_prolongation_lands_near_the_fine_surface() {
 #[test]
 fn torus_stays_genus_one() {
     let fine = generators::torus(1.0, 0.35, 48, 20);
-    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(120)).unwrap();
+    let d = decimate(&mesh_of(&fine), &vertices(120)).unwrap();
     assert!(d.report.target_reached);
     assert_consistent(&fine, &d);
     assert_eq!(topology(d.positions.len(), &d.triangles).1, vec![Some(1)]);
     // Pushing further stops at a small torus, reported as not reached, still genus 1.
-    let tiny = decimate(&mesh_of(&fine), &fine.positions, &vertices(3)).unwrap();
+    let tiny = decimate(&mesh_of(&fine), &vertices(3)).unwrap();
     assert!(!tiny.report.target_reached);
     assert!(
         tiny.report.n_vertices >= 7,
@@ -177,7 +176,7 @@ fn torus_stays_genus_one() {
 #[test]
 fn tetrahedron_cannot_be_decimated() {
     let fine = generators::tetrahedron();
-    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(1)).unwrap();
+    let d = decimate(&mesh_of(&fine), &vertices(1)).unwrap();
     assert!(!d.report.target_reached);
     assert_eq!(
         (d.report.n_vertices, d.report.n_faces, d.report.collapses),
@@ -200,7 +199,7 @@ fn cube_and_sphere_stop_at_a_tetrahedron() {
         let mut config = vertices(0);
         config.min_triangle_quality = 0.0;
         config.flip_threshold = -0.999;
-        let d = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap();
+        let d = decimate(&mesh_of(&fine), &config).unwrap();
         assert!(!d.report.target_reached);
         assert_eq!((d.report.n_vertices, d.report.n_faces), (4, 4));
         assert_consistent(&fine, &d);
@@ -217,7 +216,7 @@ fn two_components_both_survive() {
         .extend(b.positions.iter().map(|p| [p[0] + 5.0, p[1], p[2]]));
     soup.triangles
         .extend(b.triangles.iter().map(|t| t.map(|v| v + offset)));
-    let d = decimate(&mesh_of(&soup), &soup.positions, &vertices(150)).unwrap();
+    let d = decimate(&mesh_of(&soup), &vertices(150)).unwrap();
     assert_consistent(&soup, &d);
     let (n, genus, _) = topology(d.positions.len(), &d.triangles);
     assert_eq!((n, genus), (2, vec![Some(0), Some(1)]));
@@ -227,7 +226,7 @@ fn two_components_both_survive() {
 fn decimation_is_deterministic_across_runs_and_thread_counts() {
     let fine = generators::torus(1.0, 0.4, 40, 24);
     let mesh = mesh_of(&fine);
-    let run = || decimate(&mesh, &fine.positions, &vertices(200)).unwrap();
+    let run = || decimate(&mesh, &vertices(200)).unwrap();
     let a = run();
     let b = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -253,8 +252,7 @@ fn levels_are_one_collapse_sequence() {
     let fine = generators::icosphere(4);
     let mesh = mesh_of(&fine);
     let targets = [2000, 1200, 600, 300];
-    let levels =
-        decimate_levels(&mesh, &fine.positions, &targets, &DecimateConfig::default()).unwrap();
+    let levels = decimate_levels(&mesh, &targets, &DecimateConfig::default()).unwrap();
     assert_eq!(levels.len(), targets.len());
     for (d, &t) in levels.iter().zip(&targets) {
         assert!(d.report.target_reached);
@@ -265,14 +263,14 @@ fn levels_are_one_collapse_sequence() {
         assert!(w[1].report.collapses > w[0].report.collapses);
     }
     // The last level is exactly what a single run to the same target gives.
-    let single = decimate(&mesh, &fine.positions, &vertices(300)).unwrap();
+    let single = decimate(&mesh, &vertices(300)).unwrap();
     assert_eq!(single.positions, levels[3].positions);
     assert_eq!(single.triangles, levels[3].triangles);
     assert_eq!(single.prolongation, levels[3].prolongation);
     // Bad target lists are rejected.
     for bad in [&[][..], &[300, 600][..], &[500, 500][..]] {
         assert!(matches!(
-            decimate_levels(&mesh, &fine.positions, bad, &DecimateConfig::default()),
+            decimate_levels(&mesh, bad, &DecimateConfig::default()),
             Err(DecimateError::InvalidInput(_))
         ));
     }
@@ -281,13 +279,7 @@ fn levels_are_one_collapse_sequence() {
 #[test]
 fn levels_above_the_input_size_are_the_input() {
     let fine = generators::icosphere(1);
-    let levels = decimate_levels(
-        &mesh_of(&fine),
-        &fine.positions,
-        &[1000, 30],
-        &DecimateConfig::default(),
-    )
-    .unwrap();
+    let levels = decimate_levels(&mesh_of(&fine), &[1000, 30], &DecimateConfig::default()).unwrap();
     assert_eq!(levels[0].positions, fine.positions);
     assert_eq!(levels[0].report.collapses, 0);
     assert_eq!(levels[1].report.n_vertices, 30);
@@ -297,18 +289,8 @@ fn levels_above_the_input_size_are_the_input() {
 fn error_target_bounds_the_reported_error() {
     let fine = generators::icosphere(4);
     let mesh = mesh_of(&fine);
-    let loose = decimate(
-        &mesh,
-        &fine.positions,
-        &DecimateConfig::with_target(Target::MaxError(2e-3)),
-    )
-    .unwrap();
-    let tight = decimate(
-        &mesh,
-        &fine.positions,
-        &DecimateConfig::with_target(Target::MaxError(5e-4)),
-    )
-    .unwrap();
+    let loose = decimate(&mesh, &DecimateConfig::with_target(Target::MaxError(2e-3))).unwrap();
+    let tight = decimate(&mesh, &DecimateConfig::with_target(Target::MaxError(5e-4))).unwrap();
     for d in [&loose, &tight] {
         assert!(d.report.target_reached);
         assert_consistent(&fine, d);
@@ -325,7 +307,7 @@ fn meshopt_backend_keeps_a_subset_of_the_vertices() {
     let fine = generators::icosphere(4);
     let mut config = vertices(500);
     config.decimator = Decimator::Meshopt;
-    let d = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap();
+    let d = decimate(&mesh_of(&fine), &config).unwrap();
     assert_eq!(d.report.decimator, Decimator::Meshopt);
     assert!(
         d.report.n_vertices <= 600 && d.report.n_vertices >= 400,
@@ -353,7 +335,7 @@ fn meshopt_backend_locks_a_grid_border() {
     let fine = generators::grid(20, 20, 1.0, 1.0, 0.2, 5);
     let mut config = vertices(100);
     config.decimator = Decimator::Meshopt;
-    let d = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap();
+    let d = decimate(&mesh_of(&fine), &config).unwrap();
     assert_consistent(&fine, &d);
     let f = |p: [f64; 3]| p[0] - 0.25 * p[1];
     let lifted = apply(
@@ -384,7 +366,7 @@ fn meshopt_without_the_feature_is_an_error_not_a_panic() {
     let fine = generators::icosphere(2);
     let mut config = vertices(50);
     config.decimator = Decimator::Meshopt;
-    let err = decimate(&mesh_of(&fine), &fine.positions, &config).unwrap_err();
+    let err = decimate(&mesh_of(&fine), &config).unwrap_err();
     assert_eq!(err, DecimateError::MeshoptUnavailable);
     assert!(
         err.to_string()
@@ -396,17 +378,17 @@ fn meshopt_without_the_feature_is_an_error_not_a_panic() {
         DecimateError::MeshoptUnavailable
     );
     assert_eq!(
-        decimate_levels(&mesh_of(&fine), &fine.positions, &[80, 40], &config).unwrap_err(),
+        decimate_levels(&mesh_of(&fine), &[80, 40], &config).unwrap_err(),
         DecimateError::MeshoptUnavailable
     );
     config.decimator = Decimator::Qem;
-    assert!(decimate(&mesh_of(&fine), &fine.positions, &config).is_ok());
+    assert!(decimate(&mesh_of(&fine), &config).is_ok());
 }
 
 #[test]
 fn public_prolongation_matches_the_decimation_and_the_representative_map_is_coarser() {
     let fine = generators::icosphere(3);
-    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(100)).unwrap();
+    let d = decimate(&mesh_of(&fine), &vertices(100)).unwrap();
     let p = prolongation(
         &fine.positions,
         &d.positions,
@@ -459,11 +441,10 @@ fn bad_input_is_reported() {
         decimate_triangles(&fine.triangles, &fine.positions, &bad),
         Err(DecimateError::InvalidInput(_))
     ));
-    let mesh = mesh_of(&fine);
-    assert!(matches!(
-        decimate(&mesh, &fine.positions[..3], &cfg),
-        Err(DecimateError::InvalidInput(_))
-    ));
+    // Positions that do not cover the triangles' indices (the validated mesh cannot be built
+    // so; the slice entry point refuses them).
+    let short = decimate_triangles(&fine.triangles, &fine.positions[..3], &cfg);
+    assert!(short.is_err(), "{short:?}");
 }
 
 #[test]
@@ -485,7 +466,7 @@ fn psb_dev_meshes_decimate_to_2000_with_their_topology() {
             .expect("PSB mesh cleans")
             .mesh
             .into_soup();
-        let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(2000)).unwrap();
+        let d = decimate(&mesh_of(&fine), &vertices(2000)).unwrap();
         if fine.positions.len() > 2000 {
             assert!(
                 d.report.target_reached,
@@ -549,8 +530,8 @@ fn partitioned_phase_keeps_topology_boundary_and_components() {
     pair.triangles
         .extend(torus.triangles.iter().map(|t| t.map(|v| v + offset)));
     for (fine, target) in [(&sphere, 500), (&torus, 400), (&grid, 400), (&pair, 600)] {
-        let d = decimate(&mesh_of(fine), &fine.positions, &partitioned(target)).unwrap();
-        let single = decimate(&mesh_of(fine), &fine.positions, &vertices(target)).unwrap();
+        let d = decimate(&mesh_of(fine), &partitioned(target)).unwrap();
+        let single = decimate(&mesh_of(fine), &vertices(target)).unwrap();
         assert_ne!(d.positions, single.positions, "the phase ran");
         assert!(d.report.target_reached, "{target}");
         assert_eq!(d.report.n_vertices, target);
@@ -573,8 +554,8 @@ fn partitioned_phase_matches_the_single_queue_in_quality() {
     let mesh = mesh_of(&fine);
     let mut single_queue = vertices(1000);
     single_queue.partition_min_vertices = usize::MAX;
-    let single = decimate(&mesh, &fine.positions, &single_queue).unwrap();
-    let parts = decimate(&mesh, &fine.positions, &partitioned(1000)).unwrap();
+    let single = decimate(&mesh, &single_queue).unwrap();
+    let parts = decimate(&mesh, &partitioned(1000)).unwrap();
     assert_ne!(single.positions, parts.positions, "the phase ran");
     let (s, p) = (&single.report, &parts.report);
     assert!(
@@ -595,7 +576,7 @@ fn partitioned_phase_matches_the_single_queue_in_quality() {
 fn partitioned_phase_is_deterministic_and_levels_stay_one_sequence() {
     let fine = generators::torus(1.0, 0.4, 200, 80);
     let mesh = mesh_of(&fine);
-    let run = || decimate(&mesh, &fine.positions, &partitioned(300)).unwrap();
+    let run = || decimate(&mesh, &partitioned(300)).unwrap();
     let a = run();
     for threads in [1, 3] {
         let b = rayon::ThreadPoolBuilder::new()
@@ -611,7 +592,7 @@ fn partitioned_phase_is_deterministic_and_levels_stay_one_sequence() {
     }
     let mut config = DecimateConfig::default();
     config.partition_min_vertices = 0;
-    let levels = decimate_levels(&mesh, &fine.positions, &[1000, 600, 300], &config).unwrap();
+    let levels = decimate_levels(&mesh, &[1000, 600, 300], &config).unwrap();
     assert_eq!(levels[2].positions, a.positions);
     assert_eq!(levels[2].triangles, a.triangles);
     assert_eq!(levels[2].prolongation, a.prolongation);
@@ -624,14 +605,14 @@ fn partitioned_phase_is_deterministic_and_levels_stay_one_sequence() {
 fn large_mesh_takes_the_partitioned_phase_by_default_with_three_parts() {
     // 208,000 vertices: above the default threshold, three parts of about 69k.
     let fine = generators::torus(1.0, 0.3, 520, 400);
-    let d = decimate(&mesh_of(&fine), &fine.positions, &vertices(2000)).unwrap();
+    let d = decimate(&mesh_of(&fine), &vertices(2000)).unwrap();
     assert!(d.report.target_reached);
     assert_consistent(&fine, &d);
     assert_eq!(topology(d.positions.len(), &d.triangles).1, vec![Some(1)]);
     assert_eq!(d.report.n_projection_fallbacks, 0);
     let mut off = vertices(2000);
     off.partition_min_vertices = usize::MAX;
-    let single = decimate(&mesh_of(&fine), &fine.positions, &off).unwrap();
+    let single = decimate(&mesh_of(&fine), &off).unwrap();
     assert_ne!(d.positions, single.positions, "the phase ran");
     assert!(d.report.max_error_relative < 1.5 * single.report.max_error_relative);
 }
@@ -643,8 +624,8 @@ fn partitioned_phase_keeps_a_thin_strip_from_pinching() {
     // the parts hand over.
     let strip = generators::grid(700, 2, 7.0, 0.02, 0.1, 3);
     let target = 80;
-    let d = decimate(&mesh_of(&strip), &strip.positions, &partitioned(target)).unwrap();
-    let single = decimate(&mesh_of(&strip), &strip.positions, &vertices(target)).unwrap();
+    let d = decimate(&mesh_of(&strip), &partitioned(target)).unwrap();
+    let single = decimate(&mesh_of(&strip), &vertices(target)).unwrap();
     assert_ne!(d.positions, single.positions, "the phase ran");
     assert_consistent(&strip, &d);
     assert_representatives_nearby(&strip, &d);

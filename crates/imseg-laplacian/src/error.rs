@@ -34,12 +34,4 @@ pub enum LaplacianError {
         /// The first vertex (lowest index) with zero mass.
         vertex: VertexId,
     },
-    /// A mesh and its positions disagree on the number of vertices.
-    #[error("the mesh has {mesh} vertices but {positions} positions were given")]
-    VertexCountMismatch {
-        /// `#V` of the mesh.
-        mesh: usize,
-        /// Length of the positions slice.
-        positions: usize,
-    },
 }

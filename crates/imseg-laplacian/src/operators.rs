@@ -1,7 +1,7 @@
 //! Both matrices of the generalized eigenproblem `L x = λ M x` from one pass over the
-//! triangles, and the `HalfedgeMesh` entry point.
+//! triangles, and the `ManifoldMesh` entry point.
 
-use imseg_halfedge::HalfedgeMesh;
+use imseg_halfedge::ManifoldMesh;
 use sprs::CsMat;
 
 use crate::cotan::assemble;
@@ -39,6 +39,32 @@ pub fn operators(
     config: &LaplacianConfig,
 ) -> Result<Operators, LaplacianError> {
     validate_input(positions, triangles)?;
+    checked_operators(positions, triangles, kind, config)
+}
+
+/// [`operators`] of the validated mesh: its type guarantees what [`operators`] checks first
+/// (every index in range, every coordinate finite), so the check is not repeated.
+///
+/// # Errors
+/// As [`operators`] past its input check ([`LaplacianError::ZeroMass`]).
+///
+/// # Panics
+/// If `config` is invalid.
+pub fn mesh_operators(
+    mesh: &ManifoldMesh,
+    kind: MassKind,
+    config: &LaplacianConfig,
+) -> Result<Operators, LaplacianError> {
+    checked_operators(mesh.positions(), mesh.triangles(), kind, config)
+}
+
+/// One pass over the triangles of input already checked.
+fn checked_operators(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    kind: MassKind,
+    config: &LaplacianConfig,
+) -> Result<Operators, LaplacianError> {
     let geometry = mesh_geometry(positions, triangles, config);
     let mass = lump(positions.len(), triangles, &geometry.faces, kind)?;
     let (stiffness, n_negative) = assemble(positions.len(), triangles, &geometry.faces);
@@ -49,28 +75,4 @@ pub fn operators(
         mass,
         report,
     })
-}
-
-/// [`operators`] for a validated [`HalfedgeMesh`] and its positions (`mesh.n_vertices()`
-/// entries, indexed by vertex id).
-///
-/// # Errors
-/// [`LaplacianError::VertexCountMismatch`] if `positions.len() != mesh.n_vertices()`, then as
-/// [`operators`].
-///
-/// # Panics
-/// If `config` is invalid.
-pub fn mesh_operators(
-    mesh: &HalfedgeMesh,
-    positions: &[[f64; 3]],
-    kind: MassKind,
-    config: &LaplacianConfig,
-) -> Result<Operators, LaplacianError> {
-    if positions.len() != mesh.n_vertices() {
-        return Err(LaplacianError::VertexCountMismatch {
-            mesh: mesh.n_vertices(),
-            positions: positions.len(),
-        });
-    }
-    operators(positions, mesh.triangles(), kind, config)
 }

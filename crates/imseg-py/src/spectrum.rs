@@ -107,7 +107,7 @@ fn run(
     let cleaned = clean(input, clean_config)?;
     let mesh = &cleaned.mesh;
     check_proxy(config, mesh.n_vertices())?;
-    let band = compute_band(mesh.positions(), mesh.triangles(), config)?;
+    let band = compute_band(mesh, config)?;
     let counts = MeshCounts::new(
         None,
         (input.n_vertices(), input.n_faces()),

@@ -54,12 +54,7 @@ fn main() {
         };
         let soup = io::read_path(&dir.join(format!("off/{id}.off"))).expect("PSB mesh reads");
         let cleaned = clean(&soup, &CleanConfig::default()).expect("PSB mesh is clean");
-        let band = compute_band(
-            cleaned.mesh.positions(),
-            cleaned.mesh.triangles(),
-            &band_config,
-        )
-        .expect("band converges");
+        let band = compute_band(&cleaned.mesh, &band_config).expect("band converges");
         let mut row = format!("{id}\t{lo}-{median}-{hi}");
         for (r, (_, rule, range)) in rules.iter().enumerate() {
             let k = rank_gaps(band.eigenvalues(), *rule, *range).expect("valid band")[0].k;

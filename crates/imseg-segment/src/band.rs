@@ -4,7 +4,8 @@
 
 use std::time::Instant;
 
-use imseg_decimate::{DecimateConfig, Decimation, Decimator, Target, decimate_triangles};
+use imseg_decimate::{DecimateConfig, Decimation, Decimator, Target, decimate};
+use imseg_halfedge::ManifoldMesh;
 use imseg_lanczos::{Block, EigenError, Eigenpairs, LanczosConfig, Mass, lanczos};
 use imseg_laplacian::{
     LaplacianConfig, MassKind, combinatorial_laplacian, operators, paper_operator,
@@ -186,27 +187,24 @@ impl Band {
 /// [`PipelineError`] naming the stage: decimation, Laplacian assembly (degenerate input) or
 /// the eigen-solve. A decimator this build lacks (`Decimator::Meshopt` without the `meshopt`
 /// feature) is [`PipelineError::Decimate`] whatever the mesh size.
-pub fn compute_band(
-    positions: &[[f64; 3]],
-    triangles: &[[u32; 3]],
-    config: &BandConfig,
-) -> Result<Band, PipelineError> {
+pub fn compute_band(mesh: &ManifoldMesh, config: &BandConfig) -> Result<Band, PipelineError> {
     // Checked up front, so that the answer does not depend on whether this mesh is large
     // enough to be decimated.
     config.decimator.check_available()?;
     // Far from unit size, solve at unit size and scale back (see `scale`).
-    let s = crate::scale::solve_scale(positions);
+    let s = crate::scale::solve_scale(mesh.positions());
     if s != 1.0 {
-        let mut band = compute_band(&crate::scale::scaled(positions, s), triangles, config)?;
+        let mut band = compute_band(&mesh.scaled(s), config)?;
         crate::scale::unscale_band(&mut band, s);
         return Ok(band);
     }
+    let (positions, triangles) = (mesh.positions(), mesh.triangles());
     let mut timings = Timings::default();
     let proxy = if config.uses_proxy(positions.len()) {
         let t = Instant::now();
         let mut dc = DecimateConfig::with_target(Target::Vertices(config.proxy_vertices));
         dc.decimator = config.decimator;
-        let d = decimate_triangles(triangles, positions, &dc)?;
+        let d = decimate(mesh, &dc)?;
         timings.push("decimate", t);
         Some(d)
     } else {
@@ -350,7 +348,7 @@ mod tests {
             ..BandConfig::default()
         };
         assert!(!config.uses_proxy(soup.n_vertices()));
-        let result = compute_band(&soup.positions, &soup.triangles, &config);
+        let result = compute_band(&ManifoldMesh::try_from(soup).unwrap(), &config);
         if cfg!(feature = "meshopt") {
             assert!(result.is_ok());
         } else {
@@ -374,8 +372,9 @@ mod tests {
         assert!(loose.proxy_tol > loose.lanczos.tol);
         let mut strict = loose.clone();
         strict.proxy_tol = strict.lanczos.tol;
-        let a = compute_band(&soup.positions, &soup.triangles, &loose).unwrap();
-        let b = compute_band(&soup.positions, &soup.triangles, &strict).unwrap();
+        let mesh = ManifoldMesh::try_from(soup).unwrap();
+        let a = compute_band(&mesh, &loose).unwrap();
+        let b = compute_band(&mesh, &strict).unwrap();
         assert_eq!(a.solved_vertices, b.solved_vertices);
         assert!(
             a.pairs

@@ -271,19 +271,14 @@ pub fn segment(mesh: &ManifoldMesh, config: &SegmentConfig) -> Result<Segmentati
         let mut fine_timings = Timings::default();
         let (band, fine) = rayon::join(
             || {
-                let band = compute_band(work_positions, work_triangles, &band_config);
+                let band = compute_band(work, &band_config);
                 if band.is_ok() {
                     face_topology();
                 }
                 band
             },
             || {
-                let fine = prepare_fine(
-                    work_positions,
-                    work_triangles,
-                    band_config.mass,
-                    &mut fine_timings,
-                );
+                let fine = prepare_fine(work, band_config.mass, &mut fine_timings);
                 if fine.is_ok() {
                     face_topology();
                 }
@@ -296,10 +291,7 @@ pub fn segment(mesh: &ManifoldMesh, config: &SegmentConfig) -> Result<Segmentati
         timings.extend(&fine_timings);
         (band, Some(fine))
     } else {
-        let (band, ()) = rayon::join(
-            || compute_band(work_positions, work_triangles, &band_config),
-            face_topology,
-        );
+        let (band, ()) = rayon::join(|| compute_band(work, &band_config), face_topology);
         let band = band?;
         timings.extend(&band.timings);
         (band, None)

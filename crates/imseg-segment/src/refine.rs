@@ -9,11 +9,12 @@
 
 use std::time::Instant;
 
+use imseg_halfedge::ManifoldMesh;
 use imseg_lanczos::{
     Block, EigenError, Eigenpairs, Factorization, LanczosConfig, Mass, SubspaceConfig,
     lanczos_with_factorization, subspace_iteration,
 };
-use imseg_laplacian::{LaplacianConfig, MassKind, operators};
+use imseg_laplacian::{LaplacianConfig, MassKind, mesh_operators};
 use rayon::prelude::*;
 use serde::Serialize;
 use sprs::CsMat;
@@ -153,8 +154,7 @@ pub fn default_guard(k: usize, values: &[f64]) -> usize {
 /// [`PipelineError::Laplacian`] for degenerate input, [`PipelineError::Eigen`] when the
 /// factorization fails.
 pub fn prepare_fine(
-    positions: &[[f64; 3]],
-    triangles: &[[u32; 3]],
+    mesh: &ManifoldMesh,
     mass_kind: MassKind,
     timings: &mut Timings,
 ) -> Result<FineSystem, PipelineError> {
@@ -163,12 +163,12 @@ pub fn prepare_fine(
         source,
     };
     let t = Instant::now();
-    let ops = operators(positions, triangles, mass_kind, &LaplacianConfig::default()).map_err(
-        |source| PipelineError::Laplacian {
+    let ops = mesh_operators(mesh, mass_kind, &LaplacianConfig::default()).map_err(|source| {
+        PipelineError::Laplacian {
             mesh: "full",
             source,
-        },
-    )?;
+        }
+    })?;
     timings.push("laplacian_full", t);
     let t = Instant::now();
     let sigma = weyl_shift(&ops.mass);

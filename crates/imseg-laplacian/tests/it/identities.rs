@@ -3,7 +3,7 @@
 
 use crate::meshes;
 
-use imseg_halfedge::{FaceId, HalfedgeMesh, VertexId};
+use imseg_halfedge::{FaceId, HalfedgeMesh, ManifoldMesh, VertexId};
 use imseg_laplacian::{
     LaplacianConfig, LaplacianError, MassKind, combinatorial_laplacian, cotan_laplacian,
     cotan_laplacian_with, mass_matrix, mass_matrix_csr, mass_matrix_with, max_asymmetry,
@@ -505,20 +505,19 @@ fn operators_match_the_separate_constructions() {
     let mut mesh = icosphere(3);
     perturb(&mut mesh, 0.03, 17);
     let config = LaplacianConfig::default();
-    let he = HalfedgeMesh::from_triangles(mesh.0.len(), &mesh.1).unwrap();
-    let ops = mesh_operators(&he, &mesh.0, MassKind::Voronoi, &config).unwrap();
+    let ops = operators(&mesh.0, &mesh.1, MassKind::Voronoi, &config).unwrap();
     let (l, report) = cotan_laplacian_with(&mesh.0, &mesh.1, &config).unwrap();
     let (m, _) = mass_matrix_with(&mesh.0, &mesh.1, MassKind::Voronoi, &config).unwrap();
     assert_eq!(ops.stiffness, l);
     assert_eq!(ops.mass, m);
     assert_eq!(ops.report, report);
-    assert_eq!(
-        mesh_operators(&he, &mesh.0[1..], MassKind::Voronoi, &config).unwrap_err(),
-        LaplacianError::VertexCountMismatch {
-            mesh: mesh.0.len(),
-            positions: mesh.0.len() - 1
-        }
-    );
+    // The validated mesh's entry point skips the input check and gives the same operators
+    // (a positions/mesh mismatch, which the halfedge entry point refused, cannot be built).
+    let manifold = ManifoldMesh::new(mesh.0.clone(), mesh.1.clone()).unwrap();
+    let on_mesh = mesh_operators(&manifold, MassKind::Voronoi, &config).unwrap();
+    assert_eq!(on_mesh.stiffness, ops.stiffness);
+    assert_eq!(on_mesh.mass, ops.mass);
+    assert_eq!(on_mesh.report, ops.report);
     let (p, t) = tetrahedron();
     let ops = operators(&p, &t, MassKind::Barycentric, &config).unwrap();
     assert!((ops.mass.iter().sum::<f64>() - 8.0 * 3f64.sqrt()).abs() < 1e-12);

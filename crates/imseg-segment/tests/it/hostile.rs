@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use imseg_halfedge::io::{Format, read};
-use imseg_halfedge::{CleanConfig, HalfedgeMesh, TriangleSoup, clean, generators};
+use imseg_halfedge::{CleanConfig, HalfedgeMesh, ManifoldMesh, TriangleSoup, clean, generators};
 use imseg_segment::{BandConfig, KChoice, PipelineError, SegmentConfig, compute_band, segment};
 use imseg_tests::hostile::{self, Case, fan, three_spheres};
 
@@ -82,7 +82,7 @@ fn proxy_larger_than_the_mesh() {
     config.proxy_threshold = 100;
     config.proxy_vertices = 1_000_000;
     assert!(!config.uses_proxy(soup.n_vertices()));
-    let band = compute_band(&soup.positions, &soup.triangles, &config).unwrap();
+    let band = compute_band(&ManifoldMesh::try_from(soup.clone()).unwrap(), &config).unwrap();
     assert!(band.proxy.is_none());
     assert_eq!(band.solved_vertices, soup.n_vertices());
     assert_eq!(band.eigenvalues().len(), 8);
@@ -92,7 +92,7 @@ fn proxy_larger_than_the_mesh() {
 /// named error that says which stage.
 fn assert_band_finite_or_named(soup: &TriangleSoup, config: &BandConfig, what: &str) {
     let c = clean(soup, &CleanConfig::default()).unwrap();
-    match compute_band(c.mesh.positions(), c.mesh.triangles(), config) {
+    match compute_band(&c.mesh, config) {
         Ok(band) => {
             let values = band.eigenvalues();
             assert_eq!(values.len(), config.n_eigen, "{what}");

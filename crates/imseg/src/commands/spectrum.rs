@@ -36,8 +36,7 @@ pub fn run(args: &SpectrumArgs) -> CmdResult {
     };
     let band = {
         let _stage = progress::stage(message);
-        compute_band(loaded.mesh.positions(), loaded.mesh.triangles(), &config)
-            .map_err(|e| mesh_failure(e, &loaded))?
+        compute_band(&loaded.mesh, &config).map_err(|e| mesh_failure(e, &loaded))?
     };
     let counts = MeshCounts::new(
         Some(args.mesh.display().to_string()),
