@@ -43,9 +43,7 @@ fn perturbed_exact_eigenvectors_converge_in_few_iterations() {
     let dense = imseg_lanczos::dense::generalized_eigen(l.view(), &mass).unwrap();
     let (nev, p) = (10, 20);
     let x0 = perturbed(&dense.eigenvectors, &m, p, 1e-3, 7);
-    let a = shifted(l.view(), &mass, -1e-3).unwrap();
-    let sym = Symbolic::analyze(a.view()).unwrap();
-    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let fact = Factorization::of_shifted(l.view(), &mass, -1e-3).unwrap();
     let r =
         subspace_iteration(l.view(), &mass, &fact, &x0, nev, &SubspaceConfig::default()).unwrap();
     // From 1e-3 to 1e-10 with p = 2·nev on a 2D spectrum: 8 accelerated steps (measured), about
@@ -93,9 +91,7 @@ fn perturbed_exact_eigenvectors_converge_in_few_iterations() {
 fn exact_start_needs_no_solve() {
     let l = path(200);
     let dense = imseg_lanczos::dense::generalized_eigen(l.view(), &Mass::Identity).unwrap();
-    let a = shifted(l.view(), &Mass::Identity, -1e-2).unwrap();
-    let sym = Symbolic::analyze(a.view()).unwrap();
-    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let fact = Factorization::of_shifted(l.view(), &Mass::Identity, -1e-2).unwrap();
     let x0 = dense.eigenvectors.columns(0, 6);
     let r = subspace_iteration(
         l.view(),
@@ -115,9 +111,7 @@ fn exact_start_needs_no_solve() {
 fn random_start_converges_and_cap_reports_not_converged() {
     let l = cycle(300);
     let n = l.rows();
-    let a = shifted(l.view(), &Mass::Identity, -1e-2).unwrap();
-    let sym = Symbolic::analyze(a.view()).unwrap();
-    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let fact = Factorization::of_shifted(l.view(), &Mass::Identity, -1e-2).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let x0 = Block::from_col_major(
         n,
@@ -224,9 +218,7 @@ fn multi_chunk_solve_is_bit_identical_on_one_and_two_threads() {
     lc.block_size = 4;
     let reference = imseg_lanczos::lanczos(l.view(), &mass, 12, &lc).unwrap();
     let x0 = perturbed(&reference.eigenvectors, &m, 12, 1e-3, 3);
-    let a = shifted(l.view(), &mass, -1e-3).unwrap();
-    let sym = Symbolic::analyze(a.view()).unwrap();
-    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let fact = Factorization::of_shifted(l.view(), &mass, -1e-3).unwrap();
     let run =
         || subspace_iteration(l.view(), &mass, &fact, &x0, 6, &SubspaceConfig::default()).unwrap();
     let on = |t: usize| {
@@ -292,9 +284,7 @@ fn locking_solves_fewer_columns_and_matches_the_dense_pairs() {
     // Equal noise on every column: the low pairs, whose rate (λ_i − σ)/(λ_{p+1} − σ) is best,
     // converge first and are locked while the rest go on.
     let x0 = perturbed(&dense.eigenvectors, &m, p, 1e-2, 5);
-    let a = shifted(l.view(), &mass, -1e-3).unwrap();
-    let sym = Symbolic::analyze(a.view()).unwrap();
-    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let fact = Factorization::of_shifted(l.view(), &mass, -1e-3).unwrap();
     let mut config = SubspaceConfig::default();
     config.tol = 1e-9;
     let r = subspace_iteration(l.view(), &mass, &fact, &x0, nev, &config).unwrap();
@@ -372,9 +362,7 @@ fn a_wanted_set_ending_inside_a_double_eigenvalue_converges() {
     let ones = vec![1.0; n];
     let (nev, p) = (5, 9);
     let x0 = perturbed(&dense.eigenvectors, &ones, p, 1e-2, 9);
-    let a = shifted(l.view(), &Mass::Identity, -1e-3).unwrap();
-    let sym = Symbolic::analyze(a.view()).unwrap();
-    let fact = Factorization::new(&sym, a.view()).unwrap();
+    let fact = Factorization::of_shifted(l.view(), &Mass::Identity, -1e-3).unwrap();
     let r = subspace_iteration(
         l.view(),
         &Mass::Identity,
