@@ -39,15 +39,7 @@ fn cycle_graph_double_eigenvalues() {
     let nev = 15;
     let r = lanczos(l.view(), &Mass::Identity, nev, &cfg()).unwrap();
     let exact = cycle_spectrum(n);
-    for k in 0..nev {
-        assert_close(
-            r.eigenvalues[k],
-            exact[k],
-            1e-11,
-            1e-9,
-            &format!("cycle λ{k}"),
-        );
-    }
+    assert_all_close(&r.eigenvalues[..nev], &exact[..nev], 1e-11, 1e-9, "cycle λ");
 }
 
 #[test]
@@ -130,15 +122,13 @@ fn random_spd_pencil_matches_dense_reference() {
         config.block_size = 4;
         let r = lanczos(l.view(), &Mass::Diagonal(&m), nev, &config).unwrap();
         assert!(r.stats.operator_applications > 0, "the Krylov path ran");
-        for k in 0..nev {
-            assert_close(
-                r.eigenvalues[k],
-                dense.eigenvalues[k],
-                1e-10,
-                1e-9,
-                &format!("n={n} λ{k}"),
-            );
-        }
+        assert_all_close(
+            &r.eigenvalues[..nev],
+            &dense.eigenvalues[..nev],
+            1e-10,
+            1e-9,
+            "n={n} λ",
+        );
         assert!(m_orthonormality_error(&r.eigenvectors, &Mass::Diagonal(&m)).unwrap() < 1e-10);
     }
 }
@@ -239,15 +229,7 @@ fn cube_grid_sixfold_multiplicities() {
     exact.sort_by(f64::total_cmp);
     let nev = 20;
     let r = lanczos(l.view(), &Mass::Identity, nev, &cfg()).unwrap();
-    for k in 0..nev {
-        assert_close(
-            r.eigenvalues[k],
-            exact[k],
-            1e-11,
-            1e-9,
-            &format!("cube λ{k}"),
-        );
-    }
+    assert_all_close(&r.eigenvalues[..nev], &exact[..nev], 1e-11, 1e-9, "cube λ");
     // Six equal values among the wanted ones: the multiplicity is resolved, not approximated.
     let six = r
         .eigenvalues

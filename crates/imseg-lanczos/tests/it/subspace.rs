@@ -158,15 +158,7 @@ fn symbolic_reused_for_two_shifts() {
     config.block_size = 4;
     let r1 = lanczos_with_factorization(l.view(), &mass, &f1, 8, &config).unwrap();
     let r2 = lanczos_with_factorization(l.view(), &mass, &f2, 8, &config).unwrap();
-    for k in 0..8 {
-        assert_close(
-            r1.eigenvalues[k],
-            r2.eigenvalues[k],
-            1e-10,
-            1e-9,
-            &format!("λ{k}"),
-        );
-    }
+    assert_all_close(&r1.eigenvalues[..8], &r2.eigenvalues[..8], 1e-10, 1e-9, "λ");
     // A pattern that differs from the analyzed one is rejected, not misread.
     let other = shifted(path(300).view(), &mass, -1e-3).unwrap();
     assert!(matches!(
@@ -194,15 +186,13 @@ fn sparse_mass_pencil_matches_dense() {
     let mut config = LanczosConfig::default();
     config.block_size = 4;
     let r = imseg_lanczos::lanczos(l.view(), &mass, 8, &config).unwrap();
-    for k in 0..8 {
-        assert_close(
-            r.eigenvalues[k],
-            dense.eigenvalues[k],
-            1e-10,
-            1e-9,
-            &format!("λ{k}"),
-        );
-    }
+    assert_all_close(
+        &r.eigenvalues[..8],
+        &dense.eigenvalues[..8],
+        1e-10,
+        1e-9,
+        "λ",
+    );
     assert!(m_orthonormality_error(&r.eigenvectors, &mass).unwrap() < 1e-10);
 }
 
@@ -337,15 +327,13 @@ fn locking_solves_fewer_columns_and_matches_the_dense_pairs() {
         e.stats.operator_applications,
         s.operator_applications
     );
-    for k in 0..nev {
-        assert_close(
-            r.eigenvalues[k],
-            e.eigenvalues[k],
-            1e-11,
-            1e-10,
-            &format!("λ{k}"),
-        );
-    }
+    assert_all_close(
+        &r.eigenvalues[..nev],
+        &e.eigenvalues[..nev],
+        1e-11,
+        1e-10,
+        "λ",
+    );
 }
 
 #[test]

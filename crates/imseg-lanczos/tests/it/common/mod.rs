@@ -125,4 +125,4 @@ pub fn disjoint(a: &CsMat<f64>, b: &CsMat<f64>) -> CsMat<f64> {
     t.to_csr()
 }
 
-pub use imseg_testkit::assert_close;
+pub use imseg_testkit::{assert_all_close, assert_close};
