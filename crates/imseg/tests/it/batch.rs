@@ -163,12 +163,7 @@ fn batch_segments_a_psb_folder_resumes_shards_and_reports() {
     let data = tmp.path().join("psb");
     psb_like(&data);
     let out = tmp.path().join("all");
-    let (code, stdout, err) = run(imseg()
-        .arg("batch")
-        .arg(&data)
-        .arg("--out")
-        .arg(&out)
-        .args(["-k", "from-gt", "--jobs", "2"]));
+    let (code, stdout, err) = batch(&data, &out, &["-k", "from-gt", "--jobs", "2"]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.contains("2 segmented"), "{stdout}");
     for name in ["1", "21"] {
@@ -204,12 +199,7 @@ fn batch_segments_a_psb_folder_resumes_shards_and_reports() {
 
     // Resuming: both are done, nothing is redone, the summary keeps its two lines.
     let before = std::fs::read(out.join("1.json")).unwrap();
-    let (code, stdout, err) = run(imseg()
-        .arg("batch")
-        .arg(&data)
-        .arg("--out")
-        .arg(&out)
-        .args(["-k", "from-gt"]));
+    let (code, stdout, err) = batch(&data, &out, &["-k", "from-gt"]);
     assert_eq!(code, 0, "{err}");
     assert!(
         stdout.contains("2 skipped") && stdout.contains("0 segmented"),
@@ -218,12 +208,7 @@ fn batch_segments_a_psb_folder_resumes_shards_and_reports() {
     assert_eq!(summary(&out).len(), 2);
     assert_eq!(std::fs::read(out.join("1.json")).unwrap(), before);
     // Resuming with other settings would mix results: refused, naming the file.
-    let (code, _, err) = run(imseg()
-        .arg("batch")
-        .arg(&data)
-        .arg("--out")
-        .arg(&out)
-        .args(["-k", "3"]));
+    let (code, _, err) = batch(&data, &out, &["-k", "3"]);
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("1.json") && err.contains("other settings"),
@@ -233,12 +218,11 @@ fn batch_segments_a_psb_folder_resumes_shards_and_reports() {
     // Shards partition the list, and their results equal the unsharded ones.
     let shard = |i: usize| {
         let dir = tmp.path().join(format!("shard{i}"));
-        let (code, _, err) = run(imseg()
-            .arg("batch")
-            .arg(&data)
-            .arg("--out")
-            .arg(&dir)
-            .args(["-k", "from-gt", "--shard", &format!("{i}/2")]));
+        let (code, _, err) = batch(
+            &data,
+            &dir,
+            &["-k", "from-gt", "--shard", &format!("{i}/2")],
+        );
         assert_eq!(code, 0, "{err}");
         dir
     };
@@ -300,6 +284,16 @@ fn psb_eight(root: &Path) {
     }
 }
 
+/// `imseg batch DATA --out OUT ARGS…`: exit code, stdout, stderr.
+fn batch(data: &Path, out: &Path, args: &[&str]) -> (i32, String, String) {
+    run(imseg()
+        .arg("batch")
+        .arg(data)
+        .arg("--out")
+        .arg(out)
+        .args(args))
+}
+
 /// `batch-report --json` of `dir` less what differs between runs: the folder names and the
 /// wall times.
 fn report_without_times(dir: &Path) -> serde_json::Value {
@@ -338,12 +332,7 @@ fn four_concurrent_shards_into_one_folder_report_as_one_process() {
     let data = tmp.path().join("psb");
     psb_eight(&data);
     let one = tmp.path().join("one");
-    let (code, _, err) = run(imseg()
-        .arg("batch")
-        .arg(&data)
-        .arg("--out")
-        .arg(&one)
-        .args(["-k", "from-gt"]));
+    let (code, _, err) = batch(&data, &one, &["-k", "from-gt"]);
     assert_eq!(code, 0, "{err}");
     let expected = report_without_times(&one);
     assert_eq!(expected["overall"]["models"], 8, "{expected}");
@@ -457,12 +446,7 @@ fn a_model_without_truth_fails_from_gt_and_the_batch_goes_on() {
     )
     .unwrap();
     let out = tmp.path().join("out");
-    let (code, stdout, err) = run(imseg()
-        .arg("batch")
-        .arg(&data)
-        .arg("--out")
-        .arg(&out)
-        .args(["-k", "from-gt"]));
+    let (code, stdout, err) = batch(&data, &out, &["-k", "from-gt"]);
     assert_eq!(code, 1, "{stdout}{err}");
     let lines = summary(&out);
     assert_eq!(lines.len(), 2);
@@ -486,12 +470,11 @@ fn batch_writes_the_parts_of_every_model_into_its_folder() {
     std::fs::copy(cat(), meshes.join("a.obj")).unwrap();
     std::fs::copy(cat(), meshes.join("b.obj")).unwrap();
     let out = dir.path().join("out");
-    let (code, _, err) = run(imseg()
-        .arg("batch")
-        .arg(&meshes)
-        .arg("--out")
-        .arg(&out)
-        .args(["-k", "3", "--parts", "--parts-format", "stl"]));
+    let (code, _, err) = batch(
+        &meshes,
+        &out,
+        &["-k", "3", "--parts", "--parts-format", "stl"],
+    );
     assert_eq!(code, 0, "{err}");
     for model in ["a", "b"] {
         let folder = out.join(model);
