@@ -104,7 +104,8 @@ verdict() {
 }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.4f", a / b }'; }
 PEER_RUN=(env OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 "$PEER_PYTHON")
-json_field() { "$PEER_PYTHON" -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$OUT/last.out"; }
+# json_field EXPR: EXPR over `d`, the JSON the last timed command printed.
+json_field() { "$PEER_PYTHON" -c "import json,sys; d=json.load(open(sys.argv[1])); print($1)" "$OUT/last.out"; }
 
 echo "# scripts/ratios.sh, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), REPS=$REPS, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 
@@ -124,11 +125,11 @@ IMSEG_BENCH_RUNS="$REPS" IMSEG_BENCH_MESHES="$KOALA,$IGEA,$ARMA" "$DECIMATE_BENC
 echo "T3, T4: refinement solves, end to end against one Cholesky..." >&2
 for _ in $(seq "$REPS"); do
     timed "t3:igea:imseg" "$IMSEG" segment "$IGEA" -k 10 --json
-    record "t3:igea:solves" "$(json_field x "d['refinement']['column_solves']")"
+    record "t3:igea:solves" "$(json_field "d['refinement']['column_solves']")"
     for mesh in "$ARMA" "$TORUS"; do
         name=$(basename "$mesh")
         timed "t4:$name:imseg" "$IMSEG" segment "$mesh" -k 10 --json
-        [ "$mesh" = "$ARMA" ] && record "t3:arma:solves" "$(json_field x "d['refinement']['column_solves']")"
+        [ "$mesh" = "$ARMA" ] && record "t3:arma:solves" "$(json_field "d['refinement']['column_solves']")"
         timed "t4:$name:process-chol" "$SOLVE" "$mesh" 14
         record "t4:$name:chol" "$(awk '/factor/ { print $(NF - 1) }' "$OUT/last.out")"
     done
@@ -142,7 +143,8 @@ for _ in $(seq "$REPS"); do
         "${PEER_RUN[@]}" "$ROOT/scripts/peer_batch.py" "$OUT/batch-$k" >"$OUT/peer_batch.out"
         record "t5:$k:peer" "$(sed -n 's/.*seconds=//p' "$OUT/peer_batch.out")"
     done
-    for jobs in 1 2; do
+    # --jobs 1 last: its folder is the one the stage sums below read.
+    for jobs in 2 1; do
         rm -rf "$OUT/batch-jobs"
         timed "t5:jobs$jobs" "$IMSEG" batch "$DATA/psb_dev" -k auto --jobs "$jobs" --out "$OUT/batch-jobs"
     done
@@ -179,4 +181,18 @@ for k in auto from-gt; do
     verdict "T5 peer / imseg batch, -k $k" "$(ratio "$p" "$i")" ">=" 5 "imseg ${i} s, peer ${p} s (38 models)"
 done
 echo "batch -k auto: --jobs 1 $(median t5:jobs1) s, --jobs 2 $(median t5:jobs2) s, default --jobs $("$IMSEG" batch --help | awk '/--jobs/ { f = 1 } f && /\[default:/ { gsub(/.*\[default: |\].*/, ""); print; exit }') $(median t5:auto:imseg) s"
+# Where a batch's time goes: each stage's seconds summed over the models of the last --jobs 1
+# run (one model at a time; the band branch and the fine factorization overlap), and the
+# segmentation's own total.
+"$PEER_PYTHON" - "$OUT/batch-jobs" <<'PY'
+import collections, glob, json, os, sys
+stages, total = collections.Counter(), 0.0
+for f in glob.glob(os.path.join(sys.argv[1], "*.json")):
+    d = json.load(open(f))
+    total += d.get("segment_seconds", 0.0)
+    for t in d.get("timings", []):
+        stages[t["stage"]] += t["seconds"]
+print("batch -k auto --jobs 1, stage seconds summed over the models: " +
+      ", ".join(f"{s} {v:.2f}" for s, v in stages.most_common(6)) + f"; segmentation {total:.2f} s")
+PY
 echo "load average at the end $(cut -d' ' -f1-3 /proc/loadavg); raw times in $TIMES"

@@ -50,9 +50,9 @@ impl Default for BatchOptions {
 }
 
 /// One model per core (`std::thread::available_parallelism`, 1 if unknown), the command line's
-/// default: on the 38 PSB dev models with `-k auto` on 2 cores, two models at once take 8.0 s
-/// against 11.4 s one at a time (`scripts/ratios.sh`, BENCHMARKS.md); each model's own
-/// parallel stages leave a core idle much of the time at these sizes (5k–30k vertices).
+/// default: each model's own parallel stages leave a core idle much of the time at the
+/// benchmark's sizes (5k–30k vertices), so models side by side finish sooner
+/// (`scripts/ratios.sh` compares `--jobs 1` and `2`; BENCHMARKS.md §9 has the figures).
 #[must_use]
 pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, std::num::NonZero::get)

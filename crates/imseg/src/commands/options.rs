@@ -61,10 +61,8 @@ pub fn segment_options(
 #[must_use]
 pub fn segmentation_flags(seg: &SegmentationArgs) -> String {
     let mut out = String::new();
-    if let Some(name) = seg
-        .gap_rule
-        .name()
-        .filter(|_| seg.gap_rule != GapRule::DEFAULT)
+    if seg.gap_rule != GapRule::DEFAULT
+        && let Some(name) = seg.gap_rule.name()
     {
         out.push_str(&format!(" --gap-rule {name}"));
     }
