@@ -8,6 +8,15 @@ use crate::common;
 use common::{cat, imseg, run};
 use imseg_halfedge::io::{read_path, read_seg};
 
+/// A JSON array of indices (`face_origin`, `vertex_origin`).
+fn indices(v: &serde_json::Value) -> Vec<usize> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_u64().expect("an index") as usize)
+        .collect()
+}
+
 /// Segments the cat with `-k 6` and the given extra arguments; returns the `.seg` labels.
 fn segment_cat(dir: &std::path::Path, extra: &[&std::ffi::OsStr]) -> Vec<u32> {
     let seg = dir.join("cat.seg");
@@ -61,18 +70,8 @@ fn parts_index_maps_and_groups_give_the_input_back() {
         let label = e["label"].as_u64().unwrap() as u32;
         let file = std::path::PathBuf::from(e["file"].as_str().unwrap());
         let part = read_path(&file).unwrap();
-        let faces: Vec<usize> = e["face_origin"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_u64().unwrap() as usize)
-            .collect();
-        let verts: Vec<usize> = e["vertex_origin"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_u64().unwrap() as usize)
-            .collect();
+        let faces: Vec<usize> = indices(&e["face_origin"]);
+        let verts: Vec<usize> = indices(&e["vertex_origin"]);
         assert_eq!(part.triangles.len(), faces.len());
         assert_eq!(part.positions.len(), verts.len());
         for (t, &f) in part.triangles.iter().zip(&faces) {
@@ -371,12 +370,7 @@ fn texture_coordinates_normals_and_materials_survive_per_corner() {
                 .any(|l| l.starts_with("mtllib ") && l.ends_with("cat.mtl"))
         );
         let part = read_obj_attributes_path(&file).unwrap();
-        let faces: Vec<usize> = e["face_origin"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_u64().unwrap() as usize)
-            .collect();
+        let faces: Vec<usize> = indices(&e["face_origin"]);
         for (i, &f) in faces.iter().enumerate() {
             for c in 0..3 {
                 let (a, b) = (part.corner_uv[i][c], input.corner_uv[f][c]);
@@ -505,12 +499,7 @@ fn ply_vertex_colours_normals_and_uvs_survive_into_ply_and_obj_parts() {
             serde_json::from_str(&std::fs::read_to_string(&map).unwrap()).unwrap();
         for e in map["parts"].as_array().unwrap() {
             let file = std::path::PathBuf::from(e["file"].as_str().unwrap());
-            let origin: Vec<usize> = e["vertex_origin"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_u64().unwrap() as usize)
-                .collect();
+            let origin: Vec<usize> = indices(&e["vertex_origin"]);
             if format == "ply" {
                 let a = read_ply_attributes_path(&file).unwrap();
                 let (uvs, colors) = (a.uvs.unwrap(), a.colors.unwrap());
