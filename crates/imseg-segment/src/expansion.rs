@@ -14,6 +14,7 @@
 //! and a move inside the band is still the best move of its restricted set, so the energy
 //! still never increases.
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::maxflow::Graph;
@@ -107,15 +108,17 @@ pub fn alpha_expansion(
         faces_moved: 0,
         largest_cut: 0,
     };
+    let adjacency = Adjacency::new(dual, weights);
     // Scratch kept across moves: node of each face in the current cut (u32::MAX: none), and
     // the BFS distance marks of the band.
     let mut node = vec![u32::MAX; n_f];
     let mut ring = vec![u32::MAX; n_f];
+    let mut graph = Graph::new(0);
     for _ in 0..config.sweeps {
         let mut any = false;
         for alpha in 0..n_labels as u32 {
             report.moves_tried += 1;
-            let members = candidates(dual, labels, alpha, config.band_rings, &mut ring);
+            let members = candidates(&adjacency, labels, alpha, config.band_rings, &mut ring);
             if members.is_empty() {
                 continue;
             }
@@ -123,9 +126,9 @@ pub fn alpha_expansion(
             for (i, &f) in members.iter().enumerate() {
                 node[f as usize] = i as u32;
             }
-            let take = expansion_move(dual, weights, data, labels, alpha, &members, &node);
+            let take = expansion_move(&adjacency, data, labels, alpha, &members, &node, &mut graph);
             // The exact change of energy of the move, over the faces it touches.
-            let delta = move_delta(dual, weights, data, labels, alpha, &members, &take);
+            let delta = move_delta(&adjacency, data, labels, alpha, &members, &node, &take);
             for &f in &members {
                 node[f as usize] = u32::MAX;
             }
@@ -155,10 +158,53 @@ pub fn alpha_expansion(
     report
 }
 
+/// The dual graph's incidences laid out by face: for each face, the faces across its dual
+/// edges and those edges' weights, contiguous and in the order of [`DualGraph::edges_of`].
+/// The moves walk the neighbours of every face of their band; through the edge records each
+/// neighbour is a random read of a 32-byte record (90 MB of them at 1M vertices), here two
+/// sequential slices.
+struct Adjacency<'a> {
+    start: &'a [usize],
+    faces: Vec<u32>,
+    weights: Vec<f64>,
+}
+
+impl<'a> Adjacency<'a> {
+    fn new(dual: &'a DualGraph, weights: &[f64]) -> Self {
+        let n_f = dual.n_faces();
+        let faces = (0..n_f)
+            .into_par_iter()
+            .flat_map_iter(|f| {
+                dual.edges_of(f)
+                    .iter()
+                    .map(move |&e| dual.other(e, f as u32))
+            })
+            .collect();
+        let weights = dual
+            .incident
+            .par_iter()
+            .map(|&e| weights[e as usize])
+            .collect();
+        Self {
+            start: &dual.start,
+            faces,
+            weights,
+        }
+    }
+
+    fn faces_of(&self, f: u32) -> &[u32] {
+        &self.faces[self.start[f as usize]..self.start[f as usize + 1]]
+    }
+
+    fn weights_of(&self, f: u32) -> &[f64] {
+        &self.weights[self.start[f as usize]..self.start[f as usize + 1]]
+    }
+}
+
 /// The faces that may take α: every face not labelled α, or those within `rings` steps of α's
 /// region, in ascending order.
 fn candidates(
-    dual: &DualGraph,
+    adjacency: &Adjacency<'_>,
     labels: &[u32],
     alpha: u32,
     rings: Option<usize>,
@@ -180,8 +226,7 @@ fn candidates(
     for r in 1..=rings as u32 {
         let mut next = Vec::new();
         for &f in &frontier {
-            for &e in dual.edges_of(f as usize) {
-                let g = dual.other(e, f);
+            for &g in adjacency.faces_of(f) {
                 if mark[g as usize] == u32::MAX {
                     mark[g as usize] = r;
                     next.push(g);
@@ -205,15 +250,15 @@ fn candidates(
 /// The best expansion move on the faces `members` (the others keep their labels): for each
 /// member, whether it takes α.
 fn expansion_move(
-    dual: &DualGraph,
-    weights: &[f64],
+    adjacency: &Adjacency<'_>,
     data: &impl Fn(usize, u32) -> f64,
     labels: &[u32],
     alpha: u32,
     members: &[u32],
     node: &[u32],
+    g: &mut Graph,
 ) -> Vec<bool> {
-    let mut g = Graph::new(members.len());
+    g.reset(members.len());
     // Unary costs of keeping (y = 0) and taking α (y = 1). A node on the source side keeps
     // its label and pays its sink arc; on the sink side it takes α and pays its source arc.
     let mut keep: Vec<f64> = members
@@ -223,9 +268,7 @@ fn expansion_move(
     let mut take: Vec<f64> = members.iter().map(|&f| data(f as usize, alpha)).collect();
     for (i, &f) in members.iter().enumerate() {
         let lf = labels[f as usize];
-        for &e in dual.edges_of(f as usize) {
-            let h = dual.other(e, f);
-            let w = weights[e as usize];
+        for (&h, &w) in adjacency.faces_of(f).iter().zip(adjacency.weights_of(f)) {
             let lh = labels[h as usize];
             let j = node[h as usize];
             if j == u32::MAX {
@@ -269,12 +312,12 @@ fn add_linear(keep: &mut f64, take: &mut f64, c: f64) {
 
 /// The energy change of giving α to the members with `take[i]`.
 fn move_delta(
-    dual: &DualGraph,
-    weights: &[f64],
+    adjacency: &Adjacency<'_>,
     data: &impl Fn(usize, u32) -> f64,
     labels: &[u32],
     alpha: u32,
     members: &[u32],
+    node: &[u32],
     take: &[bool],
 ) -> f64 {
     let new_label = |f: u32, pos: Option<usize>| -> u32 {
@@ -289,14 +332,12 @@ fn move_delta(
             continue;
         }
         delta += data(f as usize, alpha) - data(f as usize, labels[f as usize]);
-        for &e in dual.edges_of(f as usize) {
-            let h = dual.other(e, f);
-            let hi = members.binary_search(&h).ok();
+        for (&h, &w) in adjacency.faces_of(f).iter().zip(adjacency.weights_of(f)) {
+            let hi = (node[h as usize] != u32::MAX).then(|| node[h as usize] as usize);
             // A pair of two moved faces is counted once, from its smaller face.
             if hi.is_some_and(|j| take[j]) && h < f {
                 continue;
             }
-            let w = weights[e as usize];
             let (old_f, old_h) = (labels[f as usize], labels[h as usize]);
             let (nf, nh) = (alpha, new_label(h, hi));
             delta += w * (f64::from(u8::from(nf != nh)) - f64::from(u8::from(old_f != old_h)));

@@ -38,6 +38,17 @@ struct Node {
     in_active: bool,
 }
 
+/// A node with no arcs, in no tree.
+const FREE_NODE: Node = Node {
+    first: NONE,
+    parent: NONE,
+    tr_cap: 0.0,
+    is_sink: false,
+    ts: 0,
+    dist: 0,
+    in_active: false,
+};
+
 #[derive(Debug, Clone)]
 struct Arc {
     head: u32,
@@ -72,23 +83,26 @@ impl Graph {
     /// A graph of `n` nodes and no edges.
     #[must_use]
     pub fn new(n: usize) -> Self {
-        let node = Node {
-            first: NONE,
-            parent: NONE,
-            tr_cap: 0.0,
-            is_sink: false,
-            ts: 0,
-            dist: 0,
-            in_active: false,
-        };
         Self {
-            nodes: vec![node; n],
+            nodes: vec![FREE_NODE; n],
             arcs: Vec::new(),
             flow: 0.0,
             time: 0,
             active: VecDeque::new(),
             orphans: VecDeque::new(),
         }
+    }
+
+    /// Empties the graph into one of `n` nodes and no edges, keeping its buffers: a caller
+    /// that cuts many graphs in turn (one per expansion move) allocates them once.
+    pub fn reset(&mut self, n: usize) {
+        self.nodes.clear();
+        self.nodes.resize(n, FREE_NODE);
+        self.arcs.clear();
+        self.flow = 0.0;
+        self.time = 0;
+        self.active.clear();
+        self.orphans.clear();
     }
 
     /// Number of nodes.
@@ -476,6 +490,36 @@ mod tests {
             // The cut the graph reports is a minimum cut.
             let side: Vec<bool> = (0..n).map(|i| g.is_source_side(i)).collect();
             assert_eq!(cut_cost(&inst, &side), best, "trial {trial}");
+        }
+    }
+
+    #[test]
+    fn a_reset_graph_cuts_as_a_fresh_one() {
+        // One graph reused over instances of growing and shrinking size (its buffers, the
+        // nodes' tree marks and the queues left by the previous cut) against a new graph each.
+        let mut rng = ChaCha8Rng::seed_from_u64(19);
+        let mut reused = Graph::new(0);
+        for trial in 0..200 {
+            let n = 1 + (trial * 7) % 12;
+            let inst = random_instance(&mut rng, n);
+            let mut fresh = Graph::new(n);
+            reused.reset(n);
+            for g in [&mut fresh, &mut reused] {
+                for (i, &(s, t)) in inst.0.iter().enumerate() {
+                    g.add_terminal(i, s, t);
+                }
+                for &(a, b, ab, ba) in &inst.1 {
+                    g.add_edge(a, b, ab, ba);
+                }
+            }
+            assert_eq!(reused.max_flow(), fresh.max_flow(), "trial {trial}");
+            for i in 0..n {
+                assert_eq!(
+                    reused.is_source_side(i),
+                    fresh.is_source_side(i),
+                    "trial {trial}"
+                );
+            }
         }
     }
 
