@@ -499,8 +499,11 @@ struct Transposed {
     k: usize,
 }
 
-/// Centroids per group in [`nearest_three`].
-const LANES: usize = 4;
+/// Centroids per group in [`nearest_three`]: eight, two vector registers of running sums, so
+/// two chains of additions overlap. The first assignment pass of the 933k armadillo's
+/// over-segmentation (30 centres, 39 dimensions) took 0.52 s with four, 0.40 s with eight,
+/// 0.39 s with sixteen; Igea's k-means at k = 10 the same with all three (labels identical).
+const LANES: usize = 8;
 
 impl Transposed {
     fn new(centroids: &[f64], d: usize, k: usize) -> Self {
