@@ -500,9 +500,8 @@ struct Transposed {
 }
 
 /// Centroids per group in [`nearest_three`]: eight, two vector registers of running sums, so
-/// two chains of additions overlap. The first assignment pass of the 933k armadillo's
-/// over-segmentation (30 centres, 39 dimensions) took 0.52 s with four, 0.40 s with eight,
-/// 0.39 s with sixteen; Igea's k-means at k = 10 the same with all three (labels identical).
+/// two chains of additions overlap (faster than four on the over-segmentation, no slower at
+/// k = 10; sixteen gained nothing more: BENCHMARKS.md §9).
 const LANES: usize = 8;
 
 impl Transposed {
@@ -525,9 +524,9 @@ impl Transposed {
 /// values are those of [`dist2`].
 ///
 /// Called through [`pulp::Arch::dispatch`], which compiles it (inlined) for the widest vector
-/// instructions the machine has: the same additions and multiplications in wider registers, so
-/// the same values (Rust never fuses them into FMAs), and 0.22 → 0.14 s for Igea's
-/// over-segmentation against the baseline x86-64 build's two-lane SSE2.
+/// instructions the machine has instead of the baseline x86-64 build's two-lane SSE2: the same
+/// additions and multiplications in wider registers, so the same values (Rust never fuses them
+/// into FMAs).
 #[inline(always)]
 fn nearest_three(p: &[f64], t: &Transposed) -> Nearest {
     let (mut best, mut best_d, mut second, mut second_d, mut third_d) =

@@ -29,14 +29,8 @@ fn close(a: f64, b: f64) {
 }
 
 fn all_zero(m: &Metrics) {
-    for v in [
-        m.rand_index_error,
-        m.hamming,
-        m.hamming_rm,
-        m.hamming_rf,
-        m.gce,
-        m.lce,
-    ] {
+    // Every metric but the Cut Discrepancy (the last of the table's order).
+    for &v in &imseg_eval::table::metric_values(m)[..6] {
         assert_eq!(v, 0.0, "{m:?}");
     }
 }
